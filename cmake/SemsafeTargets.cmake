@@ -1,0 +1,32 @@
+# Small helpers so that each area's CMakeLists.txt stays a list of its own targets.
+
+# semsafe_library(NAME SOURCES ... DEPS ...): a static library whose headers are included as
+# "area/file.h" relative to src/ or to the repository root.
+function(semsafe_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+# semsafe_gtest(NAME SOURCES ... DEPS ... [TIMEOUT s] [LABELS ...]): one GoogleTest executable,
+# each TEST registered with ctest. Tests find models/ and scenes/ through SEMSAFE_DATA_DIR.
+function(semsafe_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  gtest_discover_tests(${name}
+    PROPERTIES ENVIRONMENT "SEMSAFE_DATA_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# semsafe_benchmark(NAME SOURCES ... DEPS ...): a Google Benchmark program in bench/.
+function(semsafe_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+endfunction()

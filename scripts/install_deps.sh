@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of semsafe from Debian 12 packages.
+# Idempotent and non-interactive; run as root.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git ca-certificates
+  libmujoco-dev
+  libosmesa6-dev
+  libeigen3-dev
+  libpcl-dev
+  libopencv-dev
+  nlohmann-json3-dev
+  libcurl4-openssl-dev
+  libgtest-dev libgmock-dev
+  libceres-dev
+  libcli11-dev
+  libspdlog-dev
+  libcpp-httplib-dev
+  libbenchmark-dev
+  python3-matplotlib
+)
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install_deps.sh: must run as root (it calls apt-get)" >&2
+  exit 1
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps.sh: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "install_deps.sh: installed ${#missing[@]} packages"

@@ -1,0 +1,27 @@
+#include "cli/commands.h"
+
+#include <cstdio>
+#include <exception>
+
+namespace semsafe::cli {
+namespace {
+int g_exit_status = 0;
+}
+
+void set_exit_status(int status) { g_exit_status = status; }
+int exit_status() { return g_exit_status; }
+
+void run_guarded(const char* command, const std::function<int()>& body) {
+  try {
+    set_exit_status(body());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "semsafe %s: %s\n", command, e.what());
+    set_exit_status(1);
+  }
+}
+
+void register_all_commands(CLI::App& app) {
+  register_render_commands(app);
+}
+
+}  // namespace semsafe::cli

@@ -1,0 +1,23 @@
+// Registration of the CLI subcommands. Each cmd_*.cpp adds its subcommand(s) to the app; a
+// subcommand's callback records its exit status with set_exit_status(), and reports errors as one
+// line on stderr ("semsafe <cmd>: <what>: <problem>") instead of throwing out of main.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace semsafe::cli {
+
+void register_all_commands(CLI::App& app);
+
+// Runs body; maps exceptions to a one-line message and exit status 1 (2 for usage errors).
+void run_guarded(const char* command, const std::function<int()>& body);
+
+void set_exit_status(int status);
+int exit_status();
+
+// Per-area registration functions, one per cmd_*.cpp.
+void register_render_commands(CLI::App& app);
+
+}  // namespace semsafe::cli

@@ -1,0 +1,19 @@
+// semsafe: one command-line program with a subcommand per stage of the pipeline.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"semsafe: semantic safety filter simulation and benchmarking harness for the FR3"};
+  app.require_subcommand(1);
+  semsafe::cli::register_all_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return semsafe::cli::exit_status();
+}
