@@ -20,6 +20,13 @@ void run_guarded(const char* command, const std::function<int()>& body) {
   }
 }
 
+CLI::App& bench_command(CLI::App& app) {
+  if (auto* existing = app.get_subcommand_no_throw("bench")) return *existing;
+  auto* bench = app.add_subcommand("bench", "Run a benchmark of the paper (tables and figures)");
+  bench->require_subcommand(1);
+  return *bench;
+}
+
 void register_all_commands(CLI::App& app) {
   register_render_commands(app);
 }

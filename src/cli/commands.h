@@ -11,11 +11,14 @@ namespace semsafe::cli {
 
 void register_all_commands(CLI::App& app);
 
-// Runs body; maps exceptions to a one-line message and exit status 1 (2 for usage errors).
+// Runs body; maps exceptions to a one-line message and exit status 1.
 void run_guarded(const char* command, const std::function<int()>& body);
 
 void set_exit_status(int status);
 int exit_status();
+
+// The `semsafe bench` subcommand, created on first use; benchmarks add their own sub-subcommands.
+CLI::App& bench_command(CLI::App& app);
 
 // Per-area registration functions, one per cmd_*.cpp.
 void register_render_commands(CLI::App& app);

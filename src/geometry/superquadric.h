@@ -1,0 +1,34 @@
+// Superquadric solid, the envelope shape of the paper's equation (1):
+//   g(x) = ((|t1|/ax)^(2/e2) + (|t2|/ay)^(2/e2))^(e2/e1) + (|t3|/az)^(2/e1),   t = R'(x - c),
+// g < 1 inside, g = 1 on the surface, g > 1 outside. Shared by perception (fitting) and the filter
+// (barriers h = g - 1), so it depends on Eigen only.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace semsafe::geometry {
+
+struct Superquadric {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();               // world frame, m
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();         // columns: the body axes in world
+  Eigen::Vector3d scale = Eigen::Vector3d::Constant(0.1);         // ax, ay, az half-extents, m (> 0)
+  double eps1 = 1.0;                                              // shape exponents in [0.1, 2]
+  double eps2 = 1.0;
+
+  // Inside-outside function g(x); finite for every finite x (no NaN at the centre, no overflow far away).
+  double inside_outside(const Eigen::Vector3d& x) const;
+  // g(x) and its gradient dg/dx in world coordinates; the gradient is finite everywhere.
+  double inside_outside(const Eigen::Vector3d& x, Eigen::Vector3d& grad) const;
+  bool contains(const Eigen::Vector3d& x) const { return inside_outside(x) < 1.0; }
+
+  // The same superquadric with every half-extent grown by margin (m), e.g. a sphere radius.
+  Superquadric inflated(double margin) const;
+  double volume() const;   // closed form with the beta function, m^3
+};
+
+// A non-convex envelope: a point is inside the union if it is inside any member.
+using SuperquadricUnion = std::vector<Superquadric>;
+
+}  // namespace semsafe::geometry

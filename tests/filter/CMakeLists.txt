@@ -1,0 +1,2 @@
+# tests/filter/: one folder per filter component.
+semsafe_add_subdirectories()
