@@ -9,3 +9,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/geometry/superquadric.cpp)
     SOURCES geometry/superquadric.cpp
     DEPS Eigen3::Eigen)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perception/CMakeLists.txt)
+  add_subdirectory(perception)
+endif()
