@@ -17,13 +17,21 @@ struct Superquadric {
   double eps1 = 1.0;                                              // shape exponents in [0.1, 2]
   double eps2 = 1.0;
 
-  // Inside-outside function g(x); finite for every finite x (no NaN at the centre, no overflow far away).
+  // Inside-outside function g(x); finite for every finite x (no NaN at the centre, no overflow far
+  // away: evaluated in log space and capped at about 1e299). A non-finite x gives NaN, so that a
+  // corrupted input is never mistaken for a point inside or outside. Requires valid().
   double inside_outside(const Eigen::Vector3d& x) const;
-  // g(x) and its gradient dg/dx in world coordinates; the gradient is finite everywhere.
+  // g(x) and its gradient dg/dx in world coordinates; the gradient is finite everywhere (on the
+  // planes t_i = 0, where g may have a kink for eps = 2, the component is the subgradient 0).
   double inside_outside(const Eigen::Vector3d& x, Eigen::Vector3d& grad) const;
   bool contains(const Eigen::Vector3d& x) const { return inside_outside(x) < 1.0; }
+  // Finite parameters, positive scales, exponents in [0.1, 2].
+  bool valid() const;
 
-  // The same superquadric with every half-extent grown by margin (m), e.g. a sphere radius.
+  // The same superquadric with every half-extent grown by margin (m), e.g. a sphere radius. It
+  // always contains the original (g is decreasing in every scale). It is the exact Minkowski sum
+  // with a ball only along the body axes; for elongated, rounded shapes the sum can bulge out of
+  // it, so callers needing a guaranteed clearance must add their own allowance.
   Superquadric inflated(double margin) const;
   double volume() const;   // closed form with the beta function, m^3
 };
