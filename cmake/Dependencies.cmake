@@ -19,8 +19,9 @@ set_target_properties(mujoco::mujoco PROPERTIES
   IMPORTED_LOCATION "${MUJOCO_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${MUJOCO_INCLUDE_DIR}")
 
-# cpp-httplib is header-only; Debian ships a CMake config for it.
-find_package(httplib REQUIRED)
+# Debian builds cpp-httplib as a shared library with a pkg-config file (no CMake config).
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_library(httplib::httplib ALIAS PkgConfig::CPP_HTTPLIB)
 
 if(SEMSAFE_BUILD_TESTS)
   find_package(GTest REQUIRED)
