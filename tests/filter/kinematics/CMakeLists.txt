@@ -1,0 +1,1 @@
+semsafe_gtest(test_fr3_kinematics SOURCES test_fr3_kinematics.cpp DEPS semsafe_kinematics)
