@@ -1,6 +1,6 @@
 # src/: core utilities, simulation, rendering, robot backends and perception.
 semsafe_library(semsafe_core
-  SOURCES core/io.cpp core/fr3_spec.cpp
+  SOURCES core/io.cpp core/fr3_spec.cpp core/hash.cpp
   DEPS nlohmann_json::nlohmann_json)
 
 # Shared geometry: superquadrics (used by perception and by the filter).
@@ -12,3 +12,21 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perception/CMakeLists.txt)
   add_subdirectory(perception)
 endif()
+
+# Simulation: scene descriptions, held objects, MJCF generation, the compiled MuJoCo model.
+semsafe_library(semsafe_sim
+  SOURCES sim/primitive.cpp sim/scene.cpp sim/scene_json.cpp sim/held_object.cpp
+          sim/mjcf_builder.cpp sim/sim_model.cpp
+  DEPS semsafe_core mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_definitions(semsafe_sim PRIVATE SEMSAFE_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}")
+
+# Rendering: headless OSMesa RGB-D + segmentation, camera trajectories, depth noise, datasets.
+semsafe_library(semsafe_render
+  SOURCES render/osmesa_context.cpp render/renderer.cpp render/camera_trajectory.cpp
+          render/depth_noise.cpp render/dataset.cpp
+  DEPS semsafe_sim ${OpenCV_LIBS} PkgConfig::OSMESA)
+
+# Robot backends: the RobotBackend interface and its MuJoCo implementation.
+semsafe_library(semsafe_robot
+  SOURCES robot/backend_config.cpp robot/mujoco_backend.cpp
+  DEPS semsafe_sim nlohmann_json::nlohmann_json)

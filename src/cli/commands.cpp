@@ -21,7 +21,8 @@ void run_guarded(const char* command, const std::function<int()>& body) {
 }
 
 CLI::App& bench_command(CLI::App& app) {
-  if (auto* existing = app.get_subcommand_no_throw("bench")) return *existing;
+  for (auto* sub : app.get_subcommands({}))
+    if (sub->get_name() == "bench") return *sub;
   auto* bench = app.add_subcommand("bench", "Run a benchmark of the paper (tables and figures)");
   bench->require_subcommand(1);
   return *bench;

@@ -1,0 +1,132 @@
+#include "render/dataset.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+#include "core/io.h"
+#include "render/renderer.h"
+#include "sim/sim_model.h"
+
+namespace semsafe::render {
+namespace fs = std::filesystem;
+namespace {
+
+std::string frame_name(int i) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%06d.png", i);
+  return buf;
+}
+
+void write_png(const std::string& path, const cv::Mat& image) {
+  if (!cv::imwrite(path, image)) throw core::IoError(path + ": cannot write PNG");
+}
+
+Eigen::Isometry3d perturb(const Eigen::Isometry3d& T, double sigma_m, double sigma_deg, std::mt19937_64& rng) {
+  if (sigma_m <= 0 && sigma_deg <= 0) return T;
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Eigen::Vector3d dp(g(rng), g(rng), g(rng));
+  const Eigen::Vector3d dr(g(rng), g(rng), g(rng));
+  Eigen::Isometry3d out = T;
+  out.translation() += sigma_m * dp;
+  const double angle = sigma_deg * M_PI / 180.0 * dr.norm();
+  if (angle > 0) out.linear() = Eigen::AngleAxisd(angle, dr.normalized()).toRotationMatrix() * T.linear();
+  return out;
+}
+
+nlohmann::json settings_json(const RenderSettings& s) {
+  return {{"width", s.width}, {"height", s.height}, {"frames", s.frames}, {"held", s.held},
+          {"robot_pose", s.robot_pose}, {"seed", s.seed},
+          {"noise", {{"depth_noise", s.depth_noise}, {"sigma_base_m", s.noise.sigma_base_m},
+                     {"sigma_quadratic_per_m", s.noise.sigma_quadratic_per_m}, {"edge_jump_m", s.noise.edge_jump_m},
+                     {"edge_dropout_prob", s.noise.edge_dropout_prob},
+                     {"random_dropout_prob", s.noise.random_dropout_prob},
+                     {"pose_noise_m", s.pose_noise_m}, {"pose_noise_deg", s.pose_noise_deg}}},
+          {"orbit", {{"lookat", {s.orbit.lookat.x(), s.orbit.lookat.y(), s.orbit.lookat.z()}},
+                     {"distance_m", s.orbit.distance_m}, {"azimuth_start_deg", s.orbit.azimuth_start_deg},
+                     {"azimuth_end_deg", s.orbit.azimuth_end_deg}, {"elevation_min_deg", s.orbit.elevation_min_deg},
+                     {"elevation_max_deg", s.orbit.elevation_max_deg}}}};
+}
+
+}  // namespace
+
+DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSettings& s,
+                              const std::string& out_dir) {
+  if (s.frames < 1) throw RenderError("frames must be at least 1");
+  const auto start = std::chrono::steady_clock::now();
+  const auto sim = sim::SimModel::build(scene, sim::load_held_object(s.held));
+  const mjModel* m = sim->model();
+  const int key = sim->keyframe(s.robot_pose);
+  if (key < 0) throw RenderError("unknown robot pose keyframe '" + s.robot_pose + "' (home, ready)");
+  std::unique_ptr<mjData, void (*)(mjData*)> data(mj_makeData(m), mj_deleteData);
+  mj_resetDataKeyframe(m, data.get(), key);
+  mj_forward(m, data.get());
+
+  Renderer renderer(*sim, s.width, s.height);
+  const auto views = orbit_trajectory(s.orbit, s.frames);
+
+  const fs::path target(out_dir);
+  const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(staging);
+  for (const char* sub : {"color", "depth", "seg"}) core::make_directories((staging / sub).string());
+
+  std::mt19937_64 pose_rng(s.seed ^ 0x9e3779b97f4a7c15ull);
+  std::ostringstream poses, assoc;
+  poses.precision(9);
+  RgbdFrame frame;
+  cv::Mat bgr, depth_mm;
+  try {
+    for (int i = 0; i < s.frames; ++i) {
+      renderer.render(data.get(), views[i], frame);
+      if (s.depth_noise) apply_depth_noise(frame.depth_m, s.noise, s.seed * 1000003ull + static_cast<std::uint64_t>(i));
+      cv::cvtColor(frame.color, bgr, cv::COLOR_RGB2BGR);
+      // Millimetres, rounded; depths beyond 65.535 m cannot occur (far plane 8 m).
+      frame.depth_m.convertTo(depth_mm, CV_16UC1, 1000.0, 0.5);
+      const std::string name = frame_name(i);
+      write_png((staging / "color" / name).string(), bgr);
+      write_png((staging / "depth" / name).string(), depth_mm);
+      write_png((staging / "seg" / name).string(), frame.seg);
+      const Eigen::Isometry3d T = perturb(frame.T_world_cam, s.pose_noise_m, s.pose_noise_deg, pose_rng);
+      const Eigen::Quaterniond q(T.linear());
+      poses << i << ' ' << T.translation().x() << ' ' << T.translation().y() << ' ' << T.translation().z() << ' '
+            << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+      assoc << i << " color/" << name << " depth/" << name << " seg/" << name << '\n';
+    }
+    const Intrinsics& K = renderer.intrinsics();
+    nlohmann::json intr = {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy},
+                           {"cx", K.cx}, {"cy", K.cy}, {"depth_scale", 1000.0},
+                           {"near", K.near_m}, {"far", K.far_m}};
+    nlohmann::json objects = nlohmann::json::array();
+    for (const auto& o : scene.objects)
+      objects.push_back({{"instance_id", o.instance_id}, {"name", o.name}, {"label", o.label}});
+    nlohmann::json meta = {{"format", "semsafe-rgbd-1"}, {"scene", scene.name}, {"scene_seed", scene.seed},
+                           {"scene_file", scene.source_path}, {"model", sim->identity()},
+                           {"frames", s.frames}, {"robot_instance_id", sim::kRobotInstance},
+                           {"settings", settings_json(s)}};
+    core::write_file_atomic((staging / "intrinsics.json").string(), intr.dump(2) + "\n");
+    core::write_file_atomic((staging / "objects.json").string(), objects.dump(2) + "\n");
+    core::write_file_atomic((staging / "poses.txt").string(), poses.str());
+    core::write_file_atomic((staging / "associations.txt").string(), assoc.str());
+    // dataset.json last: its presence marks a complete dataset.
+    core::write_file_atomic((staging / "dataset.json").string(), meta.dump(2) + "\n");
+    fs::remove_all(target);
+    if (target.has_parent_path()) core::make_directories(target.parent_path().string());
+    fs::rename(staging, target);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  DatasetSummary summary;
+  summary.frames = s.frames;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace semsafe::render

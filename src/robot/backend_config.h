@@ -1,0 +1,37 @@
+// Configuration of the robot backend, read from the "robot" object of a run configuration:
+//   {"backend": "mujoco", "control_rate_hz": 45, "physics_rate_hz": 1000, "initial_pose": "ready"}
+// Changing "backend" to "franka" (with "robot_ip") moves the same run onto the real FR3.
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "robot/robot_backend.h"
+
+namespace semsafe::sim { class SimModel; }
+
+namespace semsafe::robot {
+
+struct ConfigError : std::runtime_error { using std::runtime_error::runtime_error; };
+
+struct BackendConfig {
+  std::string backend = "mujoco";      // "mujoco" (now); "franka" (real FR3, issue: hardware backend)
+  double control_rate_hz = 45.0;       // the filter's rate, as in the paper
+  double physics_rate_hz = 1000.0;     // MuJoCo steps per second
+  std::string initial_pose = "ready";  // keyframe
+  bool gravity_compensation = true;
+  double max_tracking_error_rad = 0.1; // anti-windup of the servo reference
+  std::string robot_ip;                // franka only
+};
+
+// Reads and validates; throws ConfigError("<where>: <field>: <problem>").
+BackendConfig parse_backend_config(const nlohmann::json& j, const std::string& where);
+
+// Creates the configured backend. The MuJoCo backend simulates `sim` (required for it). Throws
+// ConfigError for an unknown backend or one this build does not include.
+std::unique_ptr<RobotBackend> make_backend(const BackendConfig& config, const sim::SimModel* sim);
+
+}  // namespace semsafe::robot

@@ -1,0 +1,84 @@
+#include "robot/mujoco_backend.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace semsafe::robot {
+
+MujocoBackend::MujocoBackend(const sim::SimModel& sim, const BackendConfig& config)
+    : sim_(sim), config_(config) {
+  if (!(config.physics_rate_hz > 0) || !(config.control_rate_hz > 0) || config.control_rate_hz > config.physics_rate_hz)
+    throw ConfigError("robot: control_rate_hz must be in (0, physics_rate_hz]");
+  model_ = mj_copyModel(nullptr, sim.model());
+  model_->opt.timestep = 1.0 / config.physics_rate_hz;
+  data_ = mj_makeData(model_);
+  steps_per_tick_ = std::max(1, static_cast<int>(std::lround(config.physics_rate_hz / config.control_rate_hz)));
+  for (int j = 0; j < 7; ++j) {
+    const std::string name = "act" + std::to_string(j + 1);
+    const int a = mj_name2id(model_, mjOBJ_ACTUATOR, name.c_str());
+    if (a < 0) throw ConfigError("robot: model has no actuator '" + name + "'");
+    feedforward_gain_[j] = -model_->actuator_biasprm[a * mjNBIAS + 2] / model_->actuator_gainprm[a * mjNGAIN];
+  }
+  gripper_actuator_ = mj_name2id(model_, mjOBJ_ACTUATOR, "gripper");
+  const int key = sim.keyframe(config.initial_pose);
+  if (key < 0) throw ConfigError("robot: initial_pose: unknown keyframe '" + config.initial_pose + "'");
+  mj_resetDataKeyframe(model_, data_, key);
+  Joints q{};
+  for (int j = 0; j < 7; ++j) q[j] = data_->qpos[sim.arm_qpos(j)];
+  reset(q);
+}
+
+MujocoBackend::~MujocoBackend() {
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
+}
+
+void MujocoBackend::reset(const Joints& q) {
+  for (int j = 0; j < 7; ++j) {
+    data_->qpos[sim_.arm_qpos(j)] = q[j];
+    data_->qvel[sim_.arm_dof(j)] = 0.0;
+    data_->ctrl[j] = q[j];
+  }
+  q_ref_ = q;
+  command_.fill(0.0);
+  mj_forward(model_, data_);
+}
+
+JointState MujocoBackend::read_state() const {
+  JointState s;
+  for (int j = 0; j < 7; ++j) {
+    s.q[j] = data_->qpos[sim_.arm_qpos(j)];
+    s.dq[j] = data_->qvel[sim_.arm_dof(j)];
+  }
+  s.time_s = data_->time;
+  return s;
+}
+
+void MujocoBackend::send_velocity(const Joints& dq_cmd) {
+  for (double v : dq_cmd)
+    if (!std::isfinite(v)) throw std::invalid_argument("send_velocity: non-finite joint velocity command");
+  command_ = dq_cmd;
+}
+
+void MujocoBackend::physics_step() {
+  const double dt = model_->opt.timestep;
+  mj_step1(model_, data_);
+  for (int j = 0; j < 7; ++j) {
+    const double q = data_->qpos[sim_.arm_qpos(j)];
+    // Integrate the reference, but never let it run away from a blocked joint.
+    q_ref_[j] = std::clamp(q_ref_[j] + command_[j] * dt, q - config_.max_tracking_error_rad,
+                           q + config_.max_tracking_error_rad);
+    data_->ctrl[j] = q_ref_[j] + feedforward_gain_[j] * command_[j];
+    const int dof = sim_.arm_dof(j);
+    data_->qfrc_applied[dof] = config_.gravity_compensation ? data_->qfrc_bias[dof] : 0.0;
+  }
+  mj_step2(model_, data_);
+}
+
+void MujocoBackend::wait_for_tick() {
+  for (int i = 0; i < steps_per_tick_; ++i) physics_step();
+}
+
+}  // namespace semsafe::robot
