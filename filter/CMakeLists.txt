@@ -7,3 +7,18 @@ endif()
 semsafe_library(semsafe_kinematics
   SOURCES kinematics/fr3_kinematics.cpp
   DEPS semsafe_core Eigen3::Eigen)
+
+# Barrier library: one class per CBF kind appending rows a'u >= b to a preallocated row set.
+semsafe_library(semsafe_barriers
+  SOURCES
+    barriers/class_k.cpp
+    barriers/constraint_rows.cpp
+    barriers/robot_spheres.cpp
+    barriers/barrier.cpp
+    barriers/clearance_inflation.cpp
+    barriers/semantic_barrier.cpp
+    barriers/environment_collision_barrier.cpp
+    barriers/self_collision_barrier.cpp
+    barriers/joint_position_barrier.cpp
+    barriers/joint_velocity_bounds.cpp
+  DEPS semsafe_kinematics semsafe_geometry)

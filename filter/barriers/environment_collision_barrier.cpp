@@ -1,0 +1,70 @@
+#include "filter/barriers/environment_collision_barrier.h"
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "filter/barriers/clearance_inflation.h"
+
+namespace semsafe::filter {
+
+EnvironmentCollisionBarrier::EnvironmentCollisionBarrier(std::vector<CollisionObjectSpec> objects,
+                                                         const RobotSpheres& spheres, double activation_distance_m)
+    : objects_(std::move(objects)), activation_(activation_distance_m) {
+  if (!(activation_ >= 0.0)) throw std::invalid_argument("environment barrier: activation distance must be >= 0");
+  for (int o = 0; o < static_cast<int>(objects_.size()); ++o) {
+    const CollisionObjectSpec& obj = objects_[o];
+    if (!obj.alpha.valid()) throw std::invalid_argument("environment object " + obj.name + ": invalid class-K function");
+    const int n_parts = static_cast<int>(obj.parts.size());
+    for (int p = 0; p < n_parts; ++p) {
+      if (!obj.parts[p].valid()) {
+        throw std::invalid_argument("environment object " + obj.name + ": part " + std::to_string(p) + " is not a valid superquadric");
+      }
+      std::map<double, int> grown_for_radius;
+      for (int i = 0; i < spheres.size(); ++i) {
+        auto it = grown_for_radius.find(spheres.radius(i));
+        if (it == grown_for_radius.end()) {
+          const geometry::Superquadric g = inflate_for_clearance(obj.parts[p], spheres.radius(i));
+          grown_.push_back({g, g.scale.norm()});
+          it = grown_for_radius.emplace(spheres.radius(i), static_cast<int>(grown_.size()) - 1).first;
+        }
+        const int body = spheres.body(i);
+        const std::string body_name = body == kHeldBody ? "held" : fr3::body_name(body);
+        const int group = find_or_add_group(body_name + "_" + obj.name);
+        std::string name = log_name(spheres.label(i) + "_" + obj.name);
+        if (n_parts > 1) name += "_p" + std::to_string(p);
+        pairs_.push_back({i, o, it->second, group, body != fr3::kLink0, std::move(name)});
+      }
+    }
+  }
+}
+
+bool EnvironmentCollisionBarrier::near(const Pair& p, const Eigen::Vector3d& c) const {
+  const Grown& g = grown_[p.grown];
+  const Eigen::Vector3d d = c - g.sq.center;
+  const double reach = g.bound_radius + activation_;
+  if (d.squaredNorm() > reach * reach) return false;
+  const Eigen::Vector3d t = g.sq.rotation.transpose() * d;
+  return ((t.cwiseAbs() - g.sq.scale).array() <= activation_).all();
+}
+
+int EnvironmentCollisionBarrier::append_rows(BarrierStep& step) const {
+  int kept = 0;
+  Eigen::Vector3d grad;
+  for (const Pair& p : pairs_) {
+    if (!p.movable) continue;
+    const Eigen::Vector3d& c = step.spheres.center(p.sphere);
+    if (!near(p, c)) continue;
+    const double h = grown_[p.grown].sq.inside_outside(c, grad) - 1.0;
+    record(step.group_h, p.group, h);
+    const RowVector7d a = grad.transpose() * step.spheres.jacobian(p.sphere);
+    kept += step.rows.append(a, -objects_[p.object].alpha(h), RowInfo{kind(), &p.name, group_offset() + p.group, h});
+  }
+  return kept;
+}
+
+void EnvironmentCollisionBarrier::evaluate(const Fr3Kinematics&, const RobotSpheres& spheres, double* group_h) const {
+  for (const Pair& p : pairs_) record(group_h, p.group, grown_[p.grown].sq.inside_outside(spheres.center(p.sphere)) - 1.0);
+}
+
+}  // namespace semsafe::filter

@@ -1,0 +1,54 @@
+// World centres and translational Jacobians of the robot's collision spheres (fr3::kCollisionSpheres)
+// plus optional spheres of a held object fixed in the TCP frame, refreshed once per filter step and
+// shared by the environment- and self-collision barriers. Allocation-free after construction.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "filter/kinematics/fr3_kinematics.h"
+
+namespace semsafe::filter {
+
+// A sphere of the held object, centre in the TCP frame (m).
+struct HeldSphere { Eigen::Vector3d center_tcp; double radius; };
+
+// The manipulated object as the filter sees it: its name, sample points for the semantic barrier
+// (the TCP itself is always checked) and spheres for environment collision; both in the TCP frame.
+struct HeldObject {
+  std::string name = "none";
+  std::vector<Eigen::Vector3d> points_tcp;
+  std::vector<HeldSphere> spheres;
+};
+
+inline constexpr int kHeldBody = kFrameTcp;   // body id of held-object spheres
+
+class RobotSpheres {
+ public:
+  explicit RobotSpheres(const HeldObject& held = {});
+
+  void update(const Fr3Kinematics& kin);
+
+  int size() const { return static_cast<int>(local_.size()); }
+  int num_robot_spheres() const { return num_robot_; }
+  int body(int i) const { return body_[i]; }            // fr3::Body, or kHeldBody
+  double radius(int i) const { return radius_[i]; }
+  const Eigen::Vector3d& center(int i) const { return center_[i]; }
+  const Jacobian3& jacobian(int i) const { return jacobian_[i]; }
+  // "link5s3" (the fourth sphere of link5), "held0": stable names for the log.
+  const std::string& label(int i) const { return label_[i]; }
+
+ private:
+  int num_robot_ = 0;
+  std::vector<int> body_;
+  std::vector<int> frame_;
+  std::vector<Eigen::Vector3d> local_;
+  std::vector<double> radius_;
+  std::vector<std::string> label_;
+  std::vector<Eigen::Vector3d> center_;
+  std::vector<Jacobian3, Eigen::aligned_allocator<Jacobian3>> jacobian_;
+};
+
+}  // namespace semsafe::filter
