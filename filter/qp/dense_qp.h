@@ -2,7 +2,8 @@
 //   minimise 1/2 x'Hx + g'x   subject to   lbA <= A x <= ubA,   lb <= x <= ub.
 // H must be symmetric positive definite. Infinite bounds (+-inf) mark one-sided or absent rows.
 // Settings in, result out; "infeasible" and "iteration limit" are statuses, not exceptions.
-// After DenseQpSolver::reserve(n, m) the solve performs no heap allocation (tested with EIGEN_NO_MALLOC).
+// After DenseQpSolver::reserve(n, m) (and QpResult::resize) the solve performs no heap allocation
+// (tested with EIGEN_RUNTIME_NO_MALLOC and a counting operator new).
 #pragma once
 
 #include <Eigen/Core>
@@ -26,9 +27,14 @@ struct QpProblem {
 };
 
 struct QpSettings {
-  int max_iterations = 200;           // active-set changes before kIterationLimit
-  double feasibility_tol = 1e-10;     // a row counts as violated beyond this (absolute)
-  double dual_tol = 1e-12;            // step-length / multiplier tolerance
+  int max_iterations = 200;           // active-set changes (adds + drops) before kIterationLimit
+  // A constraint counts as violated beyond this distance (x units): each row is normalised,
+  // so the test is (lbA_i - a_i'x) / ||a_i|| > feasibility_tol, and likewise for the box.
+  double feasibility_tol = 1e-10;
+  double dual_tol = 1e-12;            // a dual-direction entry r_j counts as positive beyond this
+  // A new normal is linearly dependent on the active ones when the part of L^-1 n outside their
+  // span is below this fraction of ||L^-1 n|| (then only a dual step, or an infeasibility proof).
+  double linear_dependence_tol = 1e-10;
   bool warm_start = true;             // try the previous solve's active set first
 };
 
@@ -36,7 +42,8 @@ enum class QpStatus : std::uint8_t {
   kOptimal,          // KKT conditions hold
   kInfeasible,       // no x satisfies the constraints (certified by the dual step)
   kIterationLimit,   // stopped at max_iterations; solution is the last dual iterate
-  kInvalidInput,     // NaN/inf in H, g or A, lb > ub, wrong sizes, or H not positive definite
+  kInvalidInput,     // NaN/inf in H, g or A, NaN bounds, lb > ub, lbA = +inf, ubA = -inf,
+                     // wrong sizes, H not symmetric or not (numerically) positive definite
 };
 const char* to_string(QpStatus s);
 
@@ -55,6 +62,14 @@ struct QpResult {
   int iterations = 0;
   double objective = 0.0;
   double solve_time_us = 0.0;
+  // When status != kOptimal: a static one-line reason (never allocated) and where it applies:
+  // the constraint index (row i, or m + i for box i) or the H/g entry row; -1 when none.
+  const char* detail = "";
+  int detail_index = -1;
+
+  // Sizes x, y_rows, y_box, active_set (n) and active_side (m + n); solve() on a problem of
+  // exactly these sizes then allocates nothing for the result.
+  void resize(int n, int m);
 };
 
 class DenseQpSolver {
@@ -65,9 +80,9 @@ class DenseQpSolver {
   // within these sizes allocates nothing.
   void reserve(int n, int m);
 
-  // Solves the problem. The result's vectors must have been sized by a previous solve or by
-  // reserve(); otherwise they are resized (an allocation). Warm start uses the active set of
-  // the previous solve when the problem sizes match.
+  // Solves the problem. The result's vectors are resized to the problem's sizes when they differ
+  // (an allocation; QpResult::resize or a previous solve of the same sizes avoids it). Warm start
+  // uses the active set of the previous optimal solve when the problem sizes match.
   void solve(const QpProblem& problem, QpResult& result);
   QpResult solve(const QpProblem& problem);
 
