@@ -30,3 +30,7 @@ semsafe_library(semsafe_render
 semsafe_library(semsafe_robot
   SOURCES robot/backend_config.cpp robot/mujoco_backend.cpp
   DEPS semsafe_sim nlohmann_json::nlohmann_json)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/envelopes/CMakeLists.txt)
+  add_subdirectory(envelopes)
+endif()
