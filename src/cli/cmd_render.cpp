@@ -19,7 +19,7 @@ void register_render_commands(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render a scene's RGB-D dataset headless (OSMesa)");
   cmd->add_option("--scene", opt->scene, "Scene name (scenes/<name>.json), a path, or 'all'")->required();
   cmd->add_option("--out", opt->out, "Output directory (for 'all': one subdirectory per scene)")->required();
-  cmd->add_option("--frames", opt->frames, "Number of frames along the orbit")->check(CLI::PositiveNumber);
+  cmd->add_option("--frames", opt->frames, "Number of frames along the orbit")->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", opt->seed, "Placement and noise seed (0 = nominal layout, no randomisation)");
   cmd->add_option("--held", opt->held, "Held object drawn in the gripper");
   cmd->add_option("--width", opt->width, "Image width")->check(CLI::Range(16, 1280));

@@ -3,12 +3,17 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "cli/commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"semsafe: semantic safety filter simulation and benchmarking harness for the FR3"};
   app.require_subcommand(1);
+  // Usage errors as one line, like every other error of the CLI.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("semsafe: ") + e.what() + " (see --help)\n";
+  });
   semsafe::cli::register_all_commands(app);
   try {
     app.parse(argc, argv);
