@@ -74,7 +74,7 @@
                     <geom name="link7_c1" fromto="0 0 0.052 0 0 0.1068" size="0.0905" rgba="0.3 0.3 0.32 1"/>
                     <site name="flange" pos="0 0 0.107"/>
                     <!-- Franka Hand: -45 deg about the flange z axis (facts 1.3). -->
-                    <body name="hand" pos="0 0 0.107" quat="0.9238795 0 0 -0.3826834">
+                    <body name="hand" pos="0 0 0.107" quat="0.92387953251128674 0 0 -0.38268343236508978">
                       <inertial pos="-0.0000376 0.0119128 0.0207260" mass="0.6544"
                                 fullinertia="0.00186 0.00030 0.00174 0 0 -0.00002"/>
                       <geom name="hand_a" type="capsule" fromto="0 -0.05 0.04 0 0.05 0.04" size="0.04"/>
