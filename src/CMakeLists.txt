@@ -1,4 +1,5 @@
-# src/: core utilities, simulation, rendering, robot backends and perception.
+# src/: core utilities, geometry, simulation, rendering, robot backends, envelopes and perception,
+# in data-flow order. Areas with their own CMakeLists.txt are added when present.
 semsafe_library(semsafe_core
   SOURCES core/io.cpp core/fr3_spec.cpp core/hash.cpp
   DEPS nlohmann_json::nlohmann_json)
@@ -8,9 +9,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/geometry/superquadric.cpp)
   semsafe_library(semsafe_geometry
     SOURCES geometry/superquadric.cpp
     DEPS Eigen3::Eigen)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perception/CMakeLists.txt)
-  add_subdirectory(perception)
 endif()
 
 # Simulation: scene descriptions, held objects, MJCF generation, the compiled MuJoCo model.
@@ -31,6 +29,8 @@ semsafe_library(semsafe_robot
   SOURCES robot/backend_config.cpp robot/mujoco_backend.cpp
   DEPS semsafe_sim nlohmann_json::nlohmann_json)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/envelopes/CMakeLists.txt)
-  add_subdirectory(envelopes)
-endif()
+foreach(area robot/realtime robot/franka envelopes perception)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
