@@ -18,7 +18,7 @@ void render_frames(benchmark::State& state, const char* scene_name, bool noise) 
   mj_resetDataKeyframe(sim->model(), data, sim->keyframe("ready"));
   mj_forward(sim->model(), data);
   render::Renderer renderer(*sim, width, height);
-  const auto views = render::orbit_trajectory(render::OrbitSettings{}, 60);
+  const auto views = render::orbit_trajectory(scene.scan, 60);
   render::RgbdFrame frame;
   size_t i = 0;
   for (auto _ : state) {

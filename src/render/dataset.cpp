@@ -40,7 +40,7 @@ Eigen::Isometry3d perturb(const Eigen::Isometry3d& T, double sigma_m, double sig
   return out;
 }
 
-nlohmann::json settings_json(const RenderSettings& s) {
+nlohmann::json settings_json(const RenderSettings& s, const OrbitSettings& orbit) {
   return {{"width", s.width}, {"height", s.height}, {"frames", s.frames}, {"held", s.held},
           {"robot_pose", s.robot_pose}, {"seed", s.seed},
           {"noise", {{"depth_noise", s.depth_noise}, {"sigma_base_m", s.noise.sigma_base_m},
@@ -48,10 +48,10 @@ nlohmann::json settings_json(const RenderSettings& s) {
                      {"edge_dropout_prob", s.noise.edge_dropout_prob},
                      {"random_dropout_prob", s.noise.random_dropout_prob},
                      {"pose_noise_m", s.pose_noise_m}, {"pose_noise_deg", s.pose_noise_deg}}},
-          {"orbit", {{"lookat", {s.orbit.lookat.x(), s.orbit.lookat.y(), s.orbit.lookat.z()}},
-                     {"distance_m", s.orbit.distance_m}, {"azimuth_start_deg", s.orbit.azimuth_start_deg},
-                     {"azimuth_end_deg", s.orbit.azimuth_end_deg}, {"elevation_min_deg", s.orbit.elevation_min_deg},
-                     {"elevation_max_deg", s.orbit.elevation_max_deg}}}};
+          {"orbit", {{"lookat", {orbit.lookat.x(), orbit.lookat.y(), orbit.lookat.z()}},
+                     {"distance_m", orbit.distance_m}, {"azimuth_start_deg", orbit.azimuth_start_deg},
+                     {"azimuth_end_deg", orbit.azimuth_end_deg}, {"elevation_min_deg", orbit.elevation_min_deg},
+                     {"elevation_max_deg", orbit.elevation_max_deg}}}};
 }
 
 }  // namespace
@@ -69,7 +69,8 @@ DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSe
   mj_forward(m, data.get());
 
   Renderer renderer(*sim, s.width, s.height);
-  const auto views = orbit_trajectory(s.orbit, s.frames);
+  const OrbitSettings orbit = s.orbit.value_or(scene.scan);
+  const auto views = orbit_trajectory(orbit, s.frames);
 
   const fs::path target(out_dir);
   const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
@@ -108,7 +109,7 @@ DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSe
     nlohmann::json meta = {{"format", "semsafe-rgbd-1"}, {"scene", scene.name}, {"scene_seed", scene.seed},
                            {"scene_file", scene.source_path}, {"model", sim->identity()},
                            {"frames", s.frames}, {"robot_instance_id", sim::kRobotInstance},
-                           {"settings", settings_json(s)}};
+                           {"settings", settings_json(s, orbit)}};
     core::write_file_atomic((staging / "intrinsics.json").string(), intr.dump(2) + "\n");
     core::write_file_atomic((staging / "objects.json").string(), objects.dump(2) + "\n");
     core::write_file_atomic((staging / "poses.txt").string(), poses.str());

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "render/camera_trajectory.h"
@@ -21,7 +22,7 @@ struct RenderSettings {
   double pose_noise_m = 0.0;               // Gaussian noise on the *written* camera poses, as from
   double pose_noise_deg = 0.0;             //   visual-inertial SLAM (the images use the true pose)
   std::uint64_t seed = 0;                  // noise seed (the scene's own seed sets its layout)
-  OrbitSettings orbit;
+  std::optional<OrbitSettings> orbit;      // default: the scene's own scan orbit
 };
 
 struct DatasetSummary {

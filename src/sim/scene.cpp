@@ -155,6 +155,17 @@ SceneDescription parse_scene(const std::string& text, const std::string& source,
       s.workspace.min = json_vec3(j["workspace"], "min", "workspace");
       s.workspace.max = json_vec3(j["workspace"], "max", "workspace");
     }
+    if (j.contains("scan")) {
+      const auto& c = j["scan"];
+      auto& o = s.scan;
+      if (c.contains("lookat")) o.lookat = json_vec3(c, "lookat", "scan");
+      o.distance_m = json_number_or(c, "distance_m", o.distance_m, "scan");
+      o.azimuth_start_deg = json_number_or(c, "azimuth_start_deg", o.azimuth_start_deg, "scan");
+      o.azimuth_end_deg = json_number_or(c, "azimuth_end_deg", o.azimuth_end_deg, "scan");
+      o.elevation_min_deg = json_number_or(c, "elevation_min_deg", o.elevation_min_deg, "scan");
+      o.elevation_max_deg = json_number_or(c, "elevation_max_deg", o.elevation_max_deg, "scan");
+      if (!(o.distance_m > 0)) throw SceneError("scan: 'distance_m' must be positive");
+    }
     if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty())
       throw SceneError("'objects' must be a non-empty array");
 

@@ -36,11 +36,22 @@ struct Workspace {                  // the robot's reachable box; "above" extend
   Eigen::Vector3d max = Eigen::Vector3d(1.0, 0.8, 1.2);
 };
 
+// Where a handheld RGB-D scan of the scene goes (an orbit around a point; see render/camera_trajectory.h).
+struct ScanOrbit {
+  Eigen::Vector3d lookat = Eigen::Vector3d(0.5, 0.0, 0.15);   // m, world
+  double distance_m = 1.5;
+  double azimuth_start_deg = 110.0;   // MuJoCo free-camera azimuth: 180 looks from +x back at the robot
+  double azimuth_end_deg = 250.0;
+  double elevation_min_deg = -50.0;   // elevation oscillates once over the sweep
+  double elevation_max_deg = -25.0;
+};
+
 struct SceneDescription {
   std::string name, description, source_path;
   std::uint64_t seed = 0;
   std::vector<SceneObject> objects;
   Workspace workspace;
+  ScanOrbit scan;                   // optional "scan" block of the scene file
 
   const SceneObject* find(std::string_view object_name) const;
   const SceneObject* find_instance(int instance_id) const;

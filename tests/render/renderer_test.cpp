@@ -19,7 +19,7 @@ struct RenderedScene : ::testing::Test {
     mj_resetDataKeyframe(model->model(), data, model->keyframe("ready"));
     mj_forward(model->model(), data);
     renderer = new Renderer(*model, 320, 240);
-    for (const auto& view : orbit_trajectory(OrbitSettings{}, 3)) {
+    for (const auto& view : orbit_trajectory(scene->scan, 3)) {
       frames.emplace_back();
       renderer->render(data, view, frames.back());
     }
@@ -122,7 +122,7 @@ TEST_F(RenderedScene, CameraPosesAreRigidAndLookAtTheTable) {
     const Eigen::Matrix3d R = f.T_world_cam.linear();
     EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-6);
     EXPECT_NEAR(R.determinant(), 1.0, 1e-6);
-    const Eigen::Vector3d to_target = (OrbitSettings{}.lookat - f.T_world_cam.translation()).normalized();
+    const Eigen::Vector3d to_target = (scene->scan.lookat - f.T_world_cam.translation()).normalized();
     EXPECT_GT(to_target.dot(R.col(2)), 0.999);
   }
 }
