@@ -1,0 +1,30 @@
+# src/perception/: RGB-D frames -> semantic object map -> superquadric envelopes (paper IV-A, IV-B).
+if(NOT TARGET semsafe_geometry)
+  message(STATUS "semsafe_perception: semsafe_geometry is not built yet (src/geometry/superquadric.cpp); skipped")
+  return()
+endif()
+
+semsafe_library(semsafe_perception
+  SOURCES
+    rgbd_frame.cpp
+    dataset_reader.cpp
+    segmenter.cpp
+    labeller.cpp
+    point_cloud.cpp
+    object_map.cpp
+    superquadric_fit.cpp
+    superquadric_residual.cpp
+    part_split.cpp
+    map_envelopes.cpp
+    map_io.cpp
+    metrics.cpp
+    pipeline.cpp
+  DEPS semsafe_core semsafe_geometry Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres
+       ${PCL_LIBRARIES} ${OpenCV_LIBS})
+target_include_directories(semsafe_perception SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+
+# Ground truth from simulated scenes for the metrics; separate so that the map library itself does
+# not depend on the simulator.
+semsafe_library(semsafe_perception_sim
+  SOURCES scene_truth.cpp
+  DEPS semsafe_perception semsafe_sim)

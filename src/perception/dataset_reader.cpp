@@ -1,0 +1,261 @@
+#include "perception/dataset_reader.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/io.h"
+
+namespace semsafe::perception {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json read_json(const std::string& path) {
+  std::string text;
+  try {
+    text = core::read_text_file(path);
+  } catch (const core::IoError& e) {
+    throw DatasetError(e.what());
+  }
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    throw DatasetError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+}
+
+template <typename T>
+T required(const json& j, const char* key, const std::string& path) {
+  if (!j.is_object() || !j.contains(key)) throw DatasetError(path + ": missing \"" + key + "\"");
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw DatasetError(path + ": \"" + key + "\" has the wrong type");
+  }
+}
+
+CameraIntrinsics read_intrinsics(const std::string& path) {
+  const json j = read_json(path);
+  CameraIntrinsics k;
+  k.width = required<int>(j, "width", path);
+  k.height = required<int>(j, "height", path);
+  k.fx = required<double>(j, "fx", path);
+  k.fy = required<double>(j, "fy", path);
+  k.cx = required<double>(j, "cx", path);
+  k.cy = required<double>(j, "cy", path);
+  if (j.contains("depth_scale")) k.depth_scale = required<double>(j, "depth_scale", path);
+  try {
+    validate_intrinsics(k, path);
+  } catch (const std::invalid_argument& e) {
+    throw DatasetError(e.what());
+  }
+  return k;
+}
+
+// "frame_index tx ty tz qx qy qz qw" per line, '#' comments allowed.
+std::map<int, Eigen::Isometry3d> read_poses(const std::string& path) {
+  std::string text;
+  try {
+    text = core::read_text_file(path);
+  } catch (const core::IoError& e) {
+    throw DatasetError(e.what());
+  }
+  std::map<int, Eigen::Isometry3d> poses;
+  std::istringstream in(text);
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+      continue;
+    std::istringstream ls(line);
+    double index = 0, tx, ty, tz, qx, qy, qz, qw;
+    std::string extra;
+    const std::string where = path + " line " + std::to_string(line_no);
+    if (!(ls >> index >> tx >> ty >> tz >> qx >> qy >> qz >> qw) || (ls >> extra))
+      throw DatasetError(where + ": expected \"frame_index tx ty tz qx qy qz qw\"");
+    const Eigen::Vector4d q(qx, qy, qz, qw);
+    if (!q.allFinite() || !std::isfinite(tx) || !std::isfinite(ty) || !std::isfinite(tz))
+      throw DatasetError(where + ": non-finite pose");
+    if (index < 0 || index != std::floor(index)) throw DatasetError(where + ": frame index must be a non-negative integer");
+    // A quaternion only describes a rotation when it has unit norm; anything else is a scaled,
+    // non-rigid transform that would warp the map.
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+      std::ostringstream msg;
+      msg << where << ": quaternion norm " << q.norm() << " is not 1 (pose is not a rigid transform)";
+      throw DatasetError(msg.str());
+    }
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(tx, ty, tz);
+    if (!poses.emplace(static_cast<int>(index), T).second)
+      throw DatasetError(where + ": frame " + std::to_string(static_cast<int>(index)) + " has a second pose");
+  }
+  return poses;
+}
+
+std::vector<DatasetFrameFiles> read_associations(const std::string& dir, const std::string& path) {
+  std::string text;
+  try {
+    text = core::read_text_file(path);
+  } catch (const core::IoError& e) {
+    throw DatasetError(e.what());
+  }
+  std::vector<DatasetFrameFiles> frames;
+  std::set<int> seen;
+  std::istringstream in(text);
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream ls(line);
+    std::vector<std::string> cols;
+    for (std::string c; ls >> c;) cols.push_back(c);
+    const std::string where = path + " line " + std::to_string(line_no);
+    if (cols.size() < 3 || cols.size() > 4)
+      throw DatasetError(where + ": expected \"frame_index color.png depth.png [seg.png]\"");
+    DatasetFrameFiles f;
+    try {
+      size_t used = 0;
+      f.index = std::stoi(cols[0], &used);
+      if (used != cols[0].size() || f.index < 0) throw std::invalid_argument("index");
+    } catch (const std::exception&) {
+      throw DatasetError(where + ": frame index \"" + cols[0] + "\" is not a non-negative integer");
+    }
+    if (!seen.insert(f.index).second) throw DatasetError(where + ": frame " + cols[0] + " listed twice");
+    f.color = cols[1];
+    f.depth = cols[2];
+    if (cols.size() == 4) f.seg = cols[3];
+    for (const std::string* rel : {&f.color, &f.depth, &f.seg}) {
+      if (rel->empty()) continue;
+      if (!fs::is_regular_file(fs::path(dir) / *rel))
+        throw DatasetError((fs::path(dir) / *rel).string() + ": missing (listed in associations.txt line " +
+                           std::to_string(line_no) + ")");
+    }
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+std::vector<DatasetObjectInfo> read_objects(const std::string& path) {
+  const json j = read_json(path);
+  if (!j.is_array()) throw DatasetError(path + ": expected an array of objects");
+  std::vector<DatasetObjectInfo> objects;
+  std::set<int> ids;
+  std::set<std::string> names;
+  for (size_t i = 0; i < j.size(); ++i) {
+    const std::string where = path + " entry " + std::to_string(i);
+    DatasetObjectInfo o;
+    o.instance_id = required<int>(j[i], "instance_id", where);
+    o.name = required<std::string>(j[i], "name", where);
+    o.label = required<std::string>(j[i], "label", where);
+    if (o.instance_id < 1 || o.instance_id > 65534)
+      throw DatasetError(where + ": instance_id " + std::to_string(o.instance_id) + " outside 1..65534");
+    if (o.label.empty()) throw DatasetError(where + ": empty label");
+    if (!ids.insert(o.instance_id).second)
+      throw DatasetError(where + ": instance_id " + std::to_string(o.instance_id) + " used twice");
+    if (!names.insert(o.name).second) throw DatasetError(where + ": name \"" + o.name + "\" used twice");
+    objects.push_back(o);
+  }
+  return objects;
+}
+
+}  // namespace
+
+RgbdDataset RgbdDataset::open(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw DatasetError(dir + ": not a dataset folder (no such directory)");
+  RgbdDataset ds;
+  ds.dir_ = dir;
+  const std::string meta_path = (fs::path(dir) / "dataset.json").string();
+  const json meta = read_json(meta_path);
+  const auto format = required<std::string>(meta, "format", meta_path);
+  if (format != "semsafe-rgbd-1")
+    throw DatasetError(meta_path + ": format \"" + format + "\" is not semsafe-rgbd-1");
+  const int declared = required<int>(meta, "frames", meta_path);
+  if (declared <= 0) throw DatasetError(meta_path + ": \"frames\" must be positive");
+  if (meta.contains("scene") && meta["scene"].is_string()) ds.scene_ = meta["scene"].get<std::string>();
+  if (meta.contains("seed") && meta["seed"].is_number_unsigned()) ds.seed_ = meta["seed"].get<std::uint64_t>();
+
+  ds.intrinsics_ = read_intrinsics((fs::path(dir) / "intrinsics.json").string());
+  const std::string poses_path = (fs::path(dir) / "poses.txt").string();
+  const auto poses = read_poses(poses_path);
+  const std::string assoc_path = (fs::path(dir) / "associations.txt").string();
+  auto frames = read_associations(dir, assoc_path);
+
+  std::map<int, DatasetFrameFiles> by_index;
+  for (auto& f : frames) by_index.emplace(f.index, f);
+  for (int i = 0; i < declared; ++i) {
+    if (!by_index.count(i))
+      throw DatasetError(assoc_path + ": frame " + std::to_string(i) + " missing (dataset.json declares " +
+                         std::to_string(declared) + " frames)");
+    const auto pose = poses.find(i);
+    if (pose == poses.end())
+      throw DatasetError(poses_path + ": no pose for frame " + std::to_string(i));
+    by_index[i].T_world_cam = pose->second;
+  }
+  if (static_cast<int>(by_index.size()) != declared)
+    throw DatasetError(assoc_path + ": lists " + std::to_string(by_index.size()) + " frames, dataset.json declares " +
+                       std::to_string(declared));
+  if (static_cast<int>(poses.size()) != declared)
+    throw DatasetError(poses_path + ": has " + std::to_string(poses.size()) + " poses, dataset.json declares " +
+                       std::to_string(declared) + " frames");
+  ds.has_seg_ = true;
+  for (auto& [index, f] : by_index) {
+    ds.has_seg_ = ds.has_seg_ && !f.seg.empty();
+    ds.frames_.push_back(f);
+  }
+  const auto objects_path = fs::path(dir) / "objects.json";
+  if (fs::exists(objects_path)) ds.objects_ = read_objects(objects_path.string());
+  return ds;
+}
+
+RgbdFrame RgbdDataset::load_frame(int i, bool with_color) const {
+  if (i < 0 || i >= num_frames())
+    throw DatasetError(dir_ + ": frame " + std::to_string(i) + " out of range 0.." + std::to_string(num_frames() - 1));
+  const DatasetFrameFiles& files = frames_[static_cast<size_t>(i)];
+  const auto& k = intrinsics_;
+  const std::string expected = std::to_string(k.width) + "x" + std::to_string(k.height);
+  auto check_size = [&](const cv::Mat& m, const std::string& path) {
+    if (m.cols != k.width || m.rows != k.height)
+      throw DatasetError(path + ": image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                         ", intrinsics.json says " + expected);
+  };
+  RgbdFrame frame;
+  frame.index = files.index;
+  frame.T_world_cam = files.T_world_cam;
+
+  const std::string depth_path = (fs::path(dir_) / files.depth).string();
+  const cv::Mat raw = cv::imread(depth_path, cv::IMREAD_UNCHANGED);
+  if (raw.empty()) throw DatasetError(depth_path + ": cannot decode image");
+  if (raw.type() != CV_16UC1)
+    throw DatasetError(depth_path + ": depth must be a 16-bit single-channel PNG (got " +
+                       std::to_string(8 * raw.elemSize1()) + "-bit, " + std::to_string(raw.channels()) +
+                       " channel(s))");
+  check_size(raw, depth_path);
+  raw.convertTo(frame.depth_m, CV_32FC1, 1.0 / k.depth_scale);
+
+  if (!files.seg.empty()) {
+    const std::string seg_path = (fs::path(dir_) / files.seg).string();
+    frame.seg = cv::imread(seg_path, cv::IMREAD_UNCHANGED);
+    if (frame.seg.empty()) throw DatasetError(seg_path + ": cannot decode image");
+    if (frame.seg.type() != CV_16UC1)
+      throw DatasetError(seg_path + ": segmentation must be a 16-bit single-channel PNG");
+    check_size(frame.seg, seg_path);
+  }
+  if (with_color) {
+    const std::string color_path = (fs::path(dir_) / files.color).string();
+    cv::Mat bgr = cv::imread(color_path, cv::IMREAD_COLOR);
+    if (bgr.empty()) throw DatasetError(color_path + ": cannot decode image");
+    check_size(bgr, color_path);
+    cv::cvtColor(bgr, frame.color, cv::COLOR_BGR2RGB);
+  }
+  return frame;
+}
+
+}  // namespace semsafe::perception

@@ -1,0 +1,59 @@
+// Reads an RGB-D dataset folder in the semsafe-rgbd-1 layout (rendered by `semsafe render` or
+// recorded): metadata is validated strictly when the folder is opened, images when a frame is loaded.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "perception/rgbd_frame.h"
+
+namespace semsafe::perception {
+
+// One-line message naming the file (and line) and the problem.
+struct DatasetError : std::runtime_error { using std::runtime_error::runtime_error; };
+
+struct DatasetObjectInfo {           // one entry of objects.json (ground truth in simulation)
+  int instance_id = 0;               // 1..65534, as written into seg images
+  std::string name;                  // unique, e.g. "book_2"
+  std::string label;                 // semantic class, e.g. "books"
+};
+
+struct DatasetFrameFiles {
+  int index = 0;
+  std::string color, depth, seg;     // paths relative to the dataset folder; seg may be empty
+  Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
+};
+
+class RgbdDataset {
+ public:
+  // Checks dataset.json (format, frame count), intrinsics.json, poses.txt (one rigid pose per frame,
+  // indices 0..N-1), associations.txt (every listed file exists) and objects.json if present.
+  static RgbdDataset open(const std::string& dir);
+
+  const std::string& dir() const { return dir_; }
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+  int num_frames() const { return static_cast<int>(frames_.size()); }
+  const std::string& scene_name() const { return scene_; }        // empty for a recording
+  std::uint64_t seed() const { return seed_; }
+  bool has_seg() const { return has_seg_; }                        // every frame has a seg image
+  bool has_objects() const { return !objects_.empty(); }
+  const std::vector<DatasetObjectInfo>& objects() const { return objects_; }
+  const DatasetFrameFiles& frame_files(int i) const { return frames_.at(static_cast<size_t>(i)); }
+
+  // Decodes depth (and seg) of frame i; throws DatasetError naming the file on a wrong size or type.
+  RgbdFrame load_frame(int i, bool with_color = false) const;
+
+ private:
+  std::string dir_, scene_;
+  std::uint64_t seed_ = 0;
+  CameraIntrinsics intrinsics_;
+  std::vector<DatasetFrameFiles> frames_;
+  std::vector<DatasetObjectInfo> objects_;
+  bool has_seg_ = false;
+};
+
+}  // namespace semsafe::perception

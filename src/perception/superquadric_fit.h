@@ -1,0 +1,60 @@
+// Superquadric envelopes for object clouds (section IV-B): a Levenberg-Marquardt fit with Ceres of
+// pose, half-extents and shape exponents on the radial distance residual with a robust loss,
+// followed by the conservative growth that makes the result enclose every input point.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+#include "envelopes/envelope_fitter.h"
+#include "geometry/superquadric.h"
+
+namespace semsafe::perception {
+
+struct SuperquadricFitOptions {
+  int max_fit_points = 200;        // a seeded random subset is fitted; the growth uses every point
+  int max_iterations = 40;
+  // eps <= 1 keeps the envelope between a box and an ellipsoid: convex and never pinched (eps in
+  // (1, 2] gives octahedron-like shapes that cut into box corners).
+  double eps_min = 0.1, eps_max = 1.0;
+  double scale_min_m = 0.002, scale_max_m = 10.0;
+  double huber_m = 0.004;          // robust loss scale on the radial residual, m
+  bool try_all_axes = true;        // also start with the superquadric z axis on each principal axis
+  std::uint64_t seed = 0;
+};
+
+struct SuperquadricFit {
+  geometry::Superquadric raw;        // the least-squares fit
+  geometry::Superquadric enclosing;  // raw grown uniformly until every point is inside (g <= 1)
+  geometry::Superquadric envelope;   // enclosing.inflated(margin_m): what the filter should use
+  double growth_factor = 1.0;        // enclosing.scale = growth_factor * raw.scale, >= 1
+  double max_growth_m = 0.0;         // largest half-extent increase from raw to enclosing, m
+  double rms_residual_m = 0.0;       // RMS radial distance of the fitted points to raw, m
+  int iterations = 0;                // LM iterations of the chosen start
+};
+
+// Throws std::invalid_argument for fewer than 4 points, non-finite coordinates or a negative margin.
+SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, double margin_m,
+                                 const SuperquadricFitOptions& options = {});
+
+// The Ceres fitter behind the envelope stage's interface. Contract: every input point p satisfies
+// result.inside_outside(p) <= 1, and the result is the enclosing fit inflated by margin_m.
+class CeresSuperquadricFitter : public envelopes::EnvelopeFitter {
+ public:
+  explicit CeresSuperquadricFitter(SuperquadricFitOptions options = {}) : options_(options) {}
+  geometry::Superquadric fit(const envelopes::PointSet& points, double margin_m) const override;
+  SuperquadricFit fit_with_report(const envelopes::PointSet& points, double margin_m) const;
+
+ private:
+  SuperquadricFitOptions options_;
+};
+
+// Radial distance |t| (1 - g(t)^(-eps1/2)) of x to sq's surface along the ray from its centre, m;
+// positive outside. The homogeneity g(t/s) = s^(-2/eps1) g(t) makes g^(eps1/2) a scale factor.
+double radial_distance(const geometry::Superquadric& sq, const Eigen::Vector3d& x);
+// g(x)^(eps1/2): the uniform factor by which sq's half-extents must grow to put x on the surface.
+double scale_factor_to_contain(const geometry::Superquadric& sq, const Eigen::Vector3d& x);
+
+}  // namespace semsafe::perception

@@ -1,0 +1,11 @@
+# tests/perception/: RGB-D dataset reading, map building, superquadric envelopes, metrics.
+if(NOT TARGET semsafe_perception)
+  return()
+endif()
+semsafe_gtest(perception_tests
+  SOURCES
+    superquadric_fit_test.cpp
+    part_split_test.cpp
+    point_cloud_test.cpp
+  DEPS semsafe_perception
+  TIMEOUT 60)
