@@ -18,7 +18,9 @@ Givens make_givens(double a, double b) {
     g.h = a;
     return g;
   }
-  g.h = std::hypot(a, b);
+  g.h = std::sqrt(a * a + b * b);
+  // The plain formula only fails for entries beyond ~1e154 or below ~1e-154.
+  if (!(g.h > 1e-150 && g.h < 1e150)) g.h = std::hypot(a, b);
   g.c = a / g.h;
   g.s = b / g.h;
   return g;
@@ -49,7 +51,7 @@ bool ActiveSetFactor::factorize(const Eigen::MatrixXd& H, int n, double relative
   n_ = n;
   q_ = 0;
   double max_diagonal = 0.0;
-  for (int j = 0; j < n; ++j) max_diagonal = std::fmax(max_diagonal, H(j, j));
+  for (int j = 0; j < n; ++j) max_diagonal = H(j, j) > max_diagonal ? H(j, j) : max_diagonal;
   const double min_pivot = relative_pivot_tol * max_diagonal;
 
   // Column-by-column Cholesky of the lower triangle.

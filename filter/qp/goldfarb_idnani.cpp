@@ -11,22 +11,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Pivots of H below this fraction of its largest diagonal entry mean "not positive definite":
 // beyond a condition number of about 1e14 the multipliers would carry no correct digit.
 constexpr double kRelativePivotTol = 1e-14;
+// Squared row norms outside this range take the overflow- and underflow-safe path.
+constexpr double kTinyNorm2 = 1e-280;
+constexpr double kHugeNorm2 = 1e280;
 
 double dot(const double* a, const double* b, int n) {
   double s = 0.0;
   for (int i = 0; i < n; ++i) s += a[i] * b[i];
   return s;
-}
-
-// Euclidean norm that neither overflows nor underflows for rows of extreme scale.
-double scaled_norm(const double* a, int n) {
-  double amax = 0.0;
-  for (int i = 0; i < n; ++i) amax = std::fmax(amax, std::fabs(a[i]));
-  if (amax == 0.0) return 0.0;
-  const double inv = 1.0 / amax;
-  double s = 0.0;
-  for (int i = 0; i < n; ++i) s += (a[i] * inv) * (a[i] * inv);
-  return amax * std::sqrt(s);
 }
 
 GiOutcome failure(QpStatus status, const char* detail, int index) {
@@ -48,6 +40,8 @@ void GoldfarbIdnani::reserve(int n_max, int m_max) {
   factor_.reserve(n_max_);
   normals_.setZero(n * m_max_);
   inv_norm_.setZero(m_max_);
+  row_values_.setZero(m_max_);
+  normal_.setZero(n);
   lower_.setZero(total);
   upper_.setZero(total);
   state_.setZero(total);
@@ -81,35 +75,8 @@ GiOutcome GoldfarbIdnani::load(const QpProblem& problem) {
   factor_.unconstrained_minimiser(problem.g.data(), x_unconstrained_.data());
   for (int i = 0; i < n_; ++i) x_[i] = x_unconstrained_[i];
 
-  // Rows become unit normals (columns of normals_) with bounds divided by the row norm, so that
-  // slacks are distances and one tolerance fits rows of any scale.
-  for (int i = 0; i < m_; ++i) {
-    double* a = normals_.data() + static_cast<Eigen::Index>(i) * n_;
-    for (int j = 0; j < n_; ++j) a[j] = problem.A(i, j);
-  }
-  for (int i = 0; i < m_; ++i) {
-    double* a = normals_.data() + static_cast<Eigen::Index>(i) * n_;
-    const double lb = problem.lbA[i];
-    const double ub = problem.ubA[i];
-    const double norm = scaled_norm(a, n_);
-    const double inv = norm > 0.0 ? 1.0 / norm : kInf;
-    if (!std::isfinite(inv)) {
-      // A (numerically) zero row is the constant 0: it either always holds or never does.
-      if (lb > feasibility_tol_ || ub < -feasibility_tol_) {
-        return failure(QpStatus::kInfeasible, "a zero row of A has bounds that exclude 0", i);
-      }
-      state_[i] = kIgnored;
-      inv_norm_[i] = 0.0;
-      is_equality_[i] = 0;
-      continue;
-    }
-    for (int j = 0; j < n_; ++j) a[j] *= inv;
-    inv_norm_[i] = inv;
-    lower_[i] = lb * inv;
-    upper_[i] = ub * inv;
-    is_equality_[i] = (lb == ub) ? 1 : 0;
-    state_[i] = (lb == -kInf && ub == kInf) ? kIgnored : kFree;
-  }
+  const GiOutcome rows = load_rows(problem);
+  if (rows.status != QpStatus::kOptimal) return rows;
   const bool has_lb = problem.lb.size() == n_;
   const bool has_ub = problem.ub.size() == n_;
   for (int j = 0; j < n_; ++j) {
@@ -122,9 +89,70 @@ GiOutcome GoldfarbIdnani::load(const QpProblem& problem) {
   return {};
 }
 
+GiOutcome GoldfarbIdnani::load_rows(const QpProblem& problem) {
+  // Rows become unit normals with bounds divided by the row norm, so that slacks are distances
+  // and one tolerance fits rows of any scale. Kept column-major m x n like A, so that the dense
+  // passes here and in compute_row_values() are vectorised Eigen kernels on mapped buffers.
+  const int m = m_;
+  if (m == 0) return {};
+  const Eigen::Map<const Eigen::MatrixXd> A(problem.A.data(), m, n_);
+  auto inv_norm = inv_norm_.head(m);
+  inv_norm = A.rowwise().squaredNorm();
+  for (int i = 0; i < m; ++i) {
+    const double norm2 = inv_norm[i];
+    inv_norm[i] = (norm2 > kTinyNorm2 && norm2 < kHugeNorm2) ? 1.0 / std::sqrt(norm2)
+                                                              : inverse_norm_carefully(problem, i);
+  }
+  Eigen::Map<Eigen::MatrixXd>(normals_.data(), m, n_).noalias() = inv_norm.asDiagonal() * A;
+  for (int i = 0; i < m; ++i) {
+    const double lb = problem.lbA[i];
+    const double ub = problem.ubA[i];
+    const double inv = inv_norm[i];
+    is_equality_[i] = (lb == ub) ? 1 : 0;
+    if (inv == 0.0) {
+      // A (numerically) zero row is the constant 0: it either always holds or never does.
+      if (lb > feasibility_tol_ || ub < -feasibility_tol_) {
+        return failure(QpStatus::kInfeasible, "a zero row of A has bounds that exclude 0", i);
+      }
+      state_[i] = kIgnored;
+      continue;
+    }
+    lower_[i] = lb * inv;
+    upper_[i] = ub * inv;
+    state_[i] = (lb == -kInf && ub == kInf) ? kIgnored : kFree;
+  }
+  return {};
+}
+
+double GoldfarbIdnani::inverse_norm_carefully(const QpProblem& problem, int i) const {
+  // Scales by the largest entry first so that neither tiny nor huge rows under- or overflow.
+  double amax = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const double a = std::fabs(problem.A(i, j));
+    amax = a > amax ? a : amax;
+  }
+  if (amax == 0.0) return 0.0;
+  double s = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const double a = problem.A(i, j) / amax;
+    s += a * a;
+  }
+  const double inv = 1.0 / (amax * std::sqrt(s));
+  return std::isfinite(inv) ? inv : 0.0;  // norms below ~1e-308 count as a zero row
+}
+
 double GoldfarbIdnani::value_at(int c, const double* x) const {
-  if (c < m_) return dot(normals_.data() + static_cast<Eigen::Index>(c) * n_, x, n_);
-  return x[c - m_];
+  if (c >= m_) return x[c - m_];
+  const double* a = normals_.data() + c;
+  double v = 0.0;
+  for (int j = 0; j < n_; ++j) v += a[static_cast<Eigen::Index>(j) * m_] * x[j];
+  return v;
+}
+
+void GoldfarbIdnani::compute_row_values() {
+  if (m_ == 0) return;
+  Eigen::Map<Eigen::VectorXd>(row_values_.data(), m_).noalias() =
+      Eigen::Map<const Eigen::MatrixXd>(normals_.data(), m_, n_) * x_.head(n_);
 }
 
 double GoldfarbIdnani::slack(int c, int sign) const {
@@ -134,7 +162,9 @@ double GoldfarbIdnani::slack(int c, int sign) const {
 
 void GoldfarbIdnani::project_constraint(int c, int sign) {
   if (c < m_) {
-    factor_.project(normals_.data() + static_cast<Eigen::Index>(c) * n_, d_.data());
+    const double* a = normals_.data() + c;
+    for (int j = 0; j < n_; ++j) normal_[j] = a[static_cast<Eigen::Index>(j) * m_];
+    factor_.project(normal_.data(), d_.data());
     if (sign < 0) {
       for (int k = 0; k < n_; ++k) d_[k] = -d_[k];
     }
@@ -201,8 +231,8 @@ GoldfarbIdnani::StepOutcome GoldfarbIdnani::add_constraint(int c, int sign, bool
       return {false, failure(QpStatus::kIterationLimit, "max_iterations reached", c)};
     }
     const double zn = factor_.primal_direction(d_.data(), z_.data());
-    const double t_primal = std::fmax(0.0, -s / zn);
-    const double t = std::fmin(t_primal, t_dual);
+    const double t_primal = s < 0.0 ? -s / zn : 0.0;
+    const double t = t_primal < t_dual ? t_primal : t_dual;
     for (int i = 0; i < n_; ++i) x_[i] += t * z_[i];
     for (int j = 0; j < q; ++j) u_[j] -= t * r_[j];
     u_new += t;
@@ -296,31 +326,35 @@ GoldfarbIdnani::StepOutcome GoldfarbIdnani::add_warm_start_set() {
   return {};
 }
 
-GoldfarbIdnani::StepOutcome GoldfarbIdnani::add_most_violated_until_feasible() {
-  for (;;) {
-    int worst = -1;
-    int worst_sign = 0;
-    double worst_slack = -feasibility_tol_;
-    for (int c = 0; c < m_ + n_; ++c) {
-      if (state_[c] != kFree) continue;
-      const double v = value(c);
-      const double below = v - lower_[c];
-      const double above = upper_[c] - v;
-      if (below < worst_slack) {
-        worst_slack = below;
-        worst = c;
-        worst_sign = 1;
-      }
-      if (above < worst_slack) {
-        worst_slack = above;
-        worst = c;
-        worst_sign = -1;
-      }
+int GoldfarbIdnani::most_violated_constraint() {
+  compute_row_values();
+  const std::int8_t* state = state_.data();
+  const double* lower = lower_.data();
+  const double* upper = upper_.data();
+  int worst = -1;
+  double worst_slack = -feasibility_tol_;
+  for (int c = 0; c < m_ + n_; ++c) {
+    if (state[c] != kFree) continue;
+    const double v = c < m_ ? row_values_[c] : x_[c - m_];
+    const double below = v - lower[c];
+    const double above = upper[c] - v;
+    const double s = below < above ? below : above;
+    if (s < worst_slack) {
+      worst_slack = s;
+      worst = c;
     }
-    if (worst < 0) return {};
-    const StepOutcome step = add_constraint(worst, worst_sign, false);
+  }
+  return worst;
+}
+
+GoldfarbIdnani::StepOutcome GoldfarbIdnani::add_most_violated_until_feasible() {
+  for (int c = most_violated_constraint(); c >= 0; c = most_violated_constraint()) {
+    const double v = value(c);
+    const int sign = v - lower_[c] < upper_[c] - v ? 1 : -1;
+    const StepOutcome step = add_constraint(c, sign, false);
     if (!step.ok) return step;
   }
+  return {};
 }
 
 void GoldfarbIdnani::remember_active_set() {

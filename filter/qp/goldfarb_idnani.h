@@ -47,9 +47,13 @@ class GoldfarbIdnani {
   };
 
   GiOutcome load(const QpProblem& problem);
+  GiOutcome load_rows(const QpProblem& problem);
+  double inverse_norm_carefully(const QpProblem& problem, int i) const;  // 0 for a zero row
+  void compute_row_values();  // row_values_ = normalised A x
   StepOutcome add_equalities();
   StepOutcome add_warm_start_set();
   StepOutcome add_most_violated_until_feasible();
+  int most_violated_constraint();  // largest normalised violation beyond tolerance, or -1
   // The GI step loop for constraint c with sign s: partial (dual) steps that drop blocking
   // constraints, until a full step makes c active or the problem is proven infeasible.
   StepOutcome add_constraint(int c, int sign, bool equality);
@@ -80,8 +84,10 @@ class GoldfarbIdnani {
   int iterations_ = 0;
 
   ActiveSetFactor factor_;
-  Eigen::VectorXd normals_;   // n x m column-major, unit rows of A as columns
-  Eigen::VectorXd inv_norm_;  // m, 1 / ||a_i||
+  Eigen::VectorXd normals_;     // m x n column-major (like A), rows scaled to unit norm
+  Eigen::VectorXd inv_norm_;    // m, 1 / ||a_i|| (0 for a zero row)
+  Eigen::VectorXd row_values_;  // m, normalised A x at the last scan
+  Eigen::VectorXd normal_;      // n, one unit row gathered for projection
   Eigen::VectorXd lower_;     // m + n normalised lower bounds (-inf when absent)
   Eigen::VectorXd upper_;     // m + n normalised upper bounds (+inf when absent)
   Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1> state_;  // m + n ConstraintState

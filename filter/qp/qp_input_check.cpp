@@ -12,6 +12,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 InputCheck bad(const char* detail, int index = -1) { return InputCheck{false, detail, index}; }
 
+// True when every entry is finite: x * 0 is NaN exactly for NaN and inf and 0 otherwise, and
+// Eigen's vectorised sum cannot overflow on zeros. The culprit is searched only on failure.
+bool all_finite(const double* v, Eigen::Index size) {
+  return (Eigen::Map<const Eigen::ArrayXd>(v, size) * 0.0).sum() == 0.0;
+}
+
 InputCheck check_sizes(const QpProblem& p) {
   const int n = p.num_vars();
   const int m = p.num_rows();
@@ -28,12 +34,15 @@ InputCheck check_sizes(const QpProblem& p) {
 
 InputCheck check_numbers(const QpProblem& p) {
   const int n = p.num_vars();
+  if (!all_finite(p.H.data(), p.H.size())) {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        if (!std::isfinite(p.H(i, j))) return bad("H has a NaN or infinite entry", i);
+  }
   double h_scale = 0.0;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(p.H(i, j))) return bad("H has a NaN or infinite entry", i);
-      h_scale = std::fmax(h_scale, std::fabs(p.H(i, j)));
-    }
+  for (Eigen::Index k = 0; k < p.H.size(); ++k) {
+    const double h = std::fabs(p.H.data()[k]);
+    h_scale = h > h_scale ? h : h_scale;
   }
   for (int j = 0; j < n; ++j) {
     for (int i = j + 1; i < n; ++i) {
@@ -43,10 +52,10 @@ InputCheck check_numbers(const QpProblem& p) {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(p.g[i])) return bad("g has a NaN or infinite entry", i);
   }
-  for (int j = 0; j < p.A.cols(); ++j) {
-    for (int i = 0; i < p.num_rows(); ++i) {
-      if (!std::isfinite(p.A(i, j))) return bad("A has a NaN or infinite entry", i);
-    }
+  if (!all_finite(p.A.data(), p.A.size())) {
+    for (int j = 0; j < p.A.cols(); ++j)
+      for (int i = 0; i < p.num_rows(); ++i)
+        if (!std::isfinite(p.A(i, j))) return bad("A has a NaN or infinite entry", i);
   }
   return {};
 }
