@@ -40,7 +40,9 @@ void GoldfarbIdnani::reserve(int n_max, int m_max) {
   factor_.reserve(n_max_);
   normals_.setZero(n * m_max_);
   inv_norm_.setZero(m_max_);
-  row_values_.setZero(m_max_);
+  values_.setZero(total);
+  slack_.setZero(total);
+  blocked_.setZero(total);
   normal_.setZero(n);
   lower_.setZero(total);
   upper_.setZero(total);
@@ -84,7 +86,7 @@ GiOutcome GoldfarbIdnani::load(const QpProblem& problem) {
     lower_[c] = has_lb ? problem.lb[j] : -kInf;
     upper_[c] = has_ub ? problem.ub[j] : kInf;
     is_equality_[c] = (lower_[c] == upper_[c]) ? 1 : 0;
-    state_[c] = (lower_[c] == -kInf && upper_[c] == kInf) ? kIgnored : kFree;
+    set_state(c, (lower_[c] == -kInf && upper_[c] == kInf) ? kIgnored : kFree);
   }
   return {};
 }
@@ -114,12 +116,12 @@ GiOutcome GoldfarbIdnani::load_rows(const QpProblem& problem) {
       if (lb > feasibility_tol_ || ub < -feasibility_tol_) {
         return failure(QpStatus::kInfeasible, "a zero row of A has bounds that exclude 0", i);
       }
-      state_[i] = kIgnored;
+      set_state(i, kIgnored);
       continue;
     }
     lower_[i] = lb * inv;
     upper_[i] = ub * inv;
-    state_[i] = (lb == -kInf && ub == kInf) ? kIgnored : kFree;
+    set_state(i, (lb == -kInf && ub == kInf) ? kIgnored : kFree);
   }
   return {};
 }
@@ -151,7 +153,7 @@ double GoldfarbIdnani::value_at(int c, const double* x) const {
 
 void GoldfarbIdnani::compute_row_values() {
   if (m_ == 0) return;
-  Eigen::Map<Eigen::VectorXd>(row_values_.data(), m_).noalias() =
+  Eigen::Map<Eigen::VectorXd>(values_.data(), m_).noalias() =
       Eigen::Map<const Eigen::MatrixXd>(normals_.data(), m_, n_) * x_.head(n_);
 }
 
@@ -175,7 +177,7 @@ void GoldfarbIdnani::project_constraint(int c, int sign) {
 
 void GoldfarbIdnani::drop_active(int k) {
   const int q = factor_.num_active();
-  state_[active_[k]] = kFree;
+  set_state(active_[k], kFree);
   for (int j = k; j < q - 1; ++j) {
     active_[j] = active_[j + 1];
     u_[j] = u_[j + 1];
@@ -208,7 +210,7 @@ GoldfarbIdnani::StepOutcome GoldfarbIdnani::add_constraint(int c, int sign, bool
 
     if (dependent) {
       if (equality && std::fabs(s) <= feasibility_tol_) {
-        state_[c] = kIgnored;  // implied by the active equalities
+        set_state(c, kIgnored);  // implied by the active equalities
         return {};
       }
       if (blocking < 0) {
@@ -241,7 +243,7 @@ GoldfarbIdnani::StepOutcome GoldfarbIdnani::add_constraint(int c, int sign, bool
       factor_.append(d_.data());
       active_[q] = c;
       u_[q] = u_new;
-      state_[c] = static_cast<std::int8_t>(sign);
+      set_state(c, static_cast<std::int8_t>(sign));
       return {};
     }
     drop_active(blocking);
@@ -268,7 +270,7 @@ bool GoldfarbIdnani::append_without_step(int c, int sign) {
   factor_.append(d_.data());
   active_[q] = c;
   u_[q] = 0.0;
-  state_[c] = static_cast<std::int8_t>(sign);
+  set_state(c, static_cast<std::int8_t>(sign));
   return true;
 }
 
@@ -327,20 +329,20 @@ GoldfarbIdnani::StepOutcome GoldfarbIdnani::add_warm_start_set() {
 }
 
 int GoldfarbIdnani::most_violated_constraint() {
+  // Slack of the nearer side of every constraint in one vectorised pass (+inf where not free),
+  // then a plain argmin.
+  const int total = m_ + n_;
   compute_row_values();
-  const std::int8_t* state = state_.data();
-  const double* lower = lower_.data();
-  const double* upper = upper_.data();
+  values_.segment(m_, n_) = x_.head(n_);
+  auto v = values_.head(total).array();
+  slack_.head(total).array() =
+      (v - lower_.head(total).array()).min(upper_.head(total).array() - v) + blocked_.head(total).array();
+  const double* slack = slack_.data();
   int worst = -1;
   double worst_slack = -feasibility_tol_;
-  for (int c = 0; c < m_ + n_; ++c) {
-    if (state[c] != kFree) continue;
-    const double v = c < m_ ? row_values_[c] : x_[c - m_];
-    const double below = v - lower[c];
-    const double above = upper[c] - v;
-    const double s = below < above ? below : above;
-    if (s < worst_slack) {
-      worst_slack = s;
+  for (int c = 0; c < total; ++c) {
+    if (slack[c] < worst_slack) {
+      worst_slack = slack[c];
       worst = c;
     }
   }

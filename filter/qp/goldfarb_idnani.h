@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
 
 #include "filter/qp/active_set_factor.h"
 #include "filter/qp/dense_qp.h"
@@ -49,7 +50,11 @@ class GoldfarbIdnani {
   GiOutcome load(const QpProblem& problem);
   GiOutcome load_rows(const QpProblem& problem);
   double inverse_norm_carefully(const QpProblem& problem, int i) const;  // 0 for a zero row
-  void compute_row_values();  // row_values_ = normalised A x
+  void compute_row_values();  // values_[:m] = normalised A x
+  void set_state(int c, std::int8_t state) {
+    state_[c] = state;
+    blocked_[c] = state == kFree ? 0.0 : std::numeric_limits<double>::infinity();
+  }
   StepOutcome add_equalities();
   StepOutcome add_warm_start_set();
   StepOutcome add_most_violated_until_feasible();
@@ -86,7 +91,9 @@ class GoldfarbIdnani {
   ActiveSetFactor factor_;
   Eigen::VectorXd normals_;     // m x n column-major (like A), rows scaled to unit norm
   Eigen::VectorXd inv_norm_;    // m, 1 / ||a_i|| (0 for a zero row)
-  Eigen::VectorXd row_values_;  // m, normalised A x at the last scan
+  Eigen::VectorXd values_;      // m + n, normalised A x and x at the last scan
+  Eigen::VectorXd slack_;       // m + n, slack of the nearer side at the last scan
+  Eigen::VectorXd blocked_;     // m + n, 0 for a free constraint, +inf otherwise (scan mask)
   Eigen::VectorXd normal_;      // n, one unit row gathered for projection
   Eigen::VectorXd lower_;     // m + n normalised lower bounds (-inf when absent)
   Eigen::VectorXd upper_;     // m + n normalised upper bounds (+inf when absent)
