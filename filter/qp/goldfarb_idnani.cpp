@@ -116,6 +116,8 @@ GiOutcome GoldfarbIdnani::load_rows(const QpProblem& problem) {
       if (lb > feasibility_tol_ || ub < -feasibility_tol_) {
         return failure(QpStatus::kInfeasible, "a zero row of A has bounds that exclude 0", i);
       }
+      lower_[i] = -kInf;
+      upper_[i] = kInf;
       set_state(i, kIgnored);
       continue;
     }
