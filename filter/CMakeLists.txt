@@ -22,3 +22,10 @@ semsafe_library(semsafe_barriers
     barriers/joint_position_barrier.cpp
     barriers/joint_velocity_bounds.cpp
   DEPS semsafe_kinematics semsafe_geometry)
+
+# The CBF-QP safety filter, its settings, the semantic-context adapter and differential IK.
+if(TARGET semsafe_qp AND TARGET semsafe_envelopes)
+  semsafe_library(semsafe_filter
+    SOURCES filter_settings.cpp qp_builder.cpp safety_filter.cpp semantic_adapter.cpp diff_ik.cpp
+    DEPS semsafe_barriers semsafe_qp semsafe_envelopes semsafe_context nlohmann_json::nlohmann_json)
+endif()

@@ -31,21 +31,28 @@ class Barrier {
   // Exact smallest h of every group at the state of kin/spheres, without pruning (monitoring and
   // tests). Writes group_h[group_offset() + k] for each of its groups k.
   virtual void evaluate(const Fr3Kinematics& kin, const RobotSpheres& spheres, double* group_h) const = 0;
+  // h of one of its rows (RowInfo::tag) at another state, e.g. the predicted next one. Allocation-free.
+  virtual double row_value(int tag, const Fr3Kinematics& kin, const RobotSpheres& spheres) const = 0;
 
   const std::vector<std::string>& group_names() const { return group_names_; }
   int num_groups() const { return static_cast<int>(group_names_.size()); }
   void set_group_offset(int offset) { group_offset_ = offset; }
   int group_offset() const { return group_offset_; }
+  void set_index(int index) { index_ = index; }   // position in the filter's barrier list
 
  protected:
   int add_group(const std::string& name);   // returns the local group index
   int find_or_add_group(const std::string& name);
   void record(double* group_h, int local_group, double h) const;
   std::string log_name(const std::string& name) const;   // "h_<kind>_<name>"
+  RowInfo row_info(const std::string* name, int local_group, double h, int tag) const {
+    return RowInfo{kind(), name, group_offset_ + local_group, h, index_, tag};
+  }
 
  private:
   std::vector<std::string> group_names_;
   int group_offset_ = 0;
+  int index_ = -1;
 };
 
 }  // namespace semsafe::filter

@@ -17,7 +17,7 @@ const char* to_string(BarrierKind k) {
 void ConstraintRows::reserve(int capacity) {
   A_.setZero(capacity, 7);
   b_.setZero(capacity);
-  info_.assign(static_cast<std::size_t>(capacity), RowInfo{BarrierKind::kLimit, nullptr, -1, 0.0});
+  info_.assign(static_cast<std::size_t>(capacity), RowInfo{BarrierKind::kLimit, nullptr, -1, 0.0, -1, -1});
   count_ = 0;
   candidates_ = 0;
 }

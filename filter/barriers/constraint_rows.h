@@ -22,6 +22,8 @@ struct RowInfo {
   const std::string* name;   // full log name, e.g. "h_env_link5s2_books_p0"; owned by the barrier
   int group;                 // index into the filter's groups (e.g. "h_env_link5_books")
   double h;                  // barrier value at the current state
+  int barrier;               // index of the barrier that made the row (in the filter's list)
+  int tag;                   // the barrier's own index of the row, for Barrier::row_value
 };
 
 class ConstraintRows {

@@ -51,16 +51,22 @@ bool EnvironmentCollisionBarrier::near(const Pair& p, const Eigen::Vector3d& c) 
 int EnvironmentCollisionBarrier::append_rows(BarrierStep& step) const {
   int kept = 0;
   Eigen::Vector3d grad;
-  for (const Pair& p : pairs_) {
+  for (int tag = 0; tag < static_cast<int>(pairs_.size()); ++tag) {
+    const Pair& p = pairs_[tag];
     if (!p.movable) continue;
     const Eigen::Vector3d& c = step.spheres.center(p.sphere);
     if (!near(p, c)) continue;
     const double h = grown_[p.grown].sq.inside_outside(c, grad) - 1.0;
     record(step.group_h, p.group, h);
     const RowVector7d a = grad.transpose() * step.spheres.jacobian(p.sphere);
-    kept += step.rows.append(a, -objects_[p.object].alpha(h), RowInfo{kind(), &p.name, group_offset() + p.group, h});
+    kept += step.rows.append(a, -objects_[p.object].alpha(h), row_info(&p.name, p.group, h, tag));
   }
   return kept;
+}
+
+double EnvironmentCollisionBarrier::row_value(int tag, const Fr3Kinematics&, const RobotSpheres& spheres) const {
+  const Pair& p = pairs_[tag];
+  return grown_[p.grown].sq.inside_outside(spheres.center(p.sphere)) - 1.0;
 }
 
 void EnvironmentCollisionBarrier::evaluate(const Fr3Kinematics&, const RobotSpheres& spheres, double* group_h) const {

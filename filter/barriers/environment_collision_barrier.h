@@ -31,6 +31,7 @@ class EnvironmentCollisionBarrier : public Barrier {
   int max_rows() const override { return static_cast<int>(pairs_.size()); }
   int append_rows(BarrierStep& step) const override;
   void evaluate(const Fr3Kinematics& kin, const RobotSpheres& spheres, double* group_h) const override;
+  double row_value(int tag, const Fr3Kinematics& kin, const RobotSpheres& spheres) const override;
 
  private:
   struct Grown {                       // one part grown for one sphere radius

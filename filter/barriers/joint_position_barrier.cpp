@@ -24,10 +24,15 @@ int JointPositionBarrier::append_rows(BarrierStep& step) const {
     record(step.group_h, 2 * j, lo);
     record(step.group_h, 2 * j + 1, hi);
     const RowVector7d e = RowVector7d::Unit(j);
-    kept += step.rows.append(e, -alpha_(lo), RowInfo{kind(), &names_[2 * j], group_offset() + 2 * j, lo});
-    kept += step.rows.append(-e, -alpha_(hi), RowInfo{kind(), &names_[2 * j + 1], group_offset() + 2 * j + 1, hi});
+    kept += step.rows.append(e, -alpha_(lo), row_info(&names_[2 * j], 2 * j, lo, 2 * j));
+    kept += step.rows.append(-e, -alpha_(hi), row_info(&names_[2 * j + 1], 2 * j + 1, hi, 2 * j + 1));
   }
   return kept;
+}
+
+double JointPositionBarrier::row_value(int tag, const Fr3Kinematics& kin, const RobotSpheres&) const {
+  const int j = tag / 2;
+  return tag % 2 == 0 ? h_min(j, kin.q()[j]) : h_max(j, kin.q()[j]);
 }
 
 void JointPositionBarrier::evaluate(const Fr3Kinematics& kin, const RobotSpheres&, double* group_h) const {

@@ -17,6 +17,7 @@ class JointPositionBarrier : public Barrier {
   int max_rows() const override { return 2 * fr3::kDof; }
   int append_rows(BarrierStep& step) const override;
   void evaluate(const Fr3Kinematics& kin, const RobotSpheres& spheres, double* group_h) const override;
+  double row_value(int tag, const Fr3Kinematics& kin, const RobotSpheres& spheres) const override;
 
   double h_min(int j, double q) const { return q - (fr3::kQMin[j] + margin_); }
   double h_max(int j, double q) const { return (fr3::kQMax[j] - margin_) - q; }

@@ -32,4 +32,8 @@ void RobotSpheres::update(const Fr3Kinematics& kin) {
   }
 }
 
+void RobotSpheres::update_centers(const Fr3Kinematics& kin) {
+  for (std::size_t i = 0; i < local_.size(); ++i) center_[i] = kin.point(frame_[i], local_[i]);
+}
+
 }  // namespace semsafe::filter

@@ -30,6 +30,7 @@ class RobotSpheres {
   explicit RobotSpheres(const HeldObject& held = {});
 
   void update(const Fr3Kinematics& kin);
+  void update_centers(const Fr3Kinematics& kin);   // centres only (Jacobians left as they were)
 
   int size() const { return static_cast<int>(local_.size()); }
   int num_robot_spheres() const { return num_robot_; }

@@ -23,7 +23,8 @@ SelfCollisionBarrier::SelfCollisionBarrier(const RobotSpheres& spheres, ClassK a
 
 int SelfCollisionBarrier::append_rows(BarrierStep& step) const {
   int kept = 0;
-  for (const Pair& p : pairs_) {
+  for (int tag = 0; tag < static_cast<int>(pairs_.size()); ++tag) {
+    const Pair& p = pairs_[tag];
     const Eigen::Vector3d d = step.spheres.center(p.a) - step.spheres.center(p.b);
     const double reach = p.radii + activation_;
     const double dist2 = d.squaredNorm();
@@ -35,9 +36,14 @@ int SelfCollisionBarrier::append_rows(BarrierStep& step) const {
     // which (correctly) ends in a safe stop rather than in an arbitrary escape direction.
     const Eigen::Vector3d n = dist > 1e-12 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::Zero();
     const RowVector7d a = n.transpose() * (step.spheres.jacobian(p.a) - step.spheres.jacobian(p.b));
-    kept += step.rows.append(a, -alpha_(h), RowInfo{kind(), &p.name, group_offset() + p.group, h});
+    kept += step.rows.append(a, -alpha_(h), row_info(&p.name, p.group, h, tag));
   }
   return kept;
+}
+
+double SelfCollisionBarrier::row_value(int tag, const Fr3Kinematics&, const RobotSpheres& spheres) const {
+  const Pair& p = pairs_[tag];
+  return (spheres.center(p.a) - spheres.center(p.b)).norm() - p.radii;
 }
 
 void SelfCollisionBarrier::evaluate(const Fr3Kinematics&, const RobotSpheres& spheres, double* group_h) const {

@@ -19,6 +19,7 @@ class SelfCollisionBarrier : public Barrier {
   int max_rows() const override { return static_cast<int>(pairs_.size()); }
   int append_rows(BarrierStep& step) const override;
   void evaluate(const Fr3Kinematics& kin, const RobotSpheres& spheres, double* group_h) const override;
+  double row_value(int tag, const Fr3Kinematics& kin, const RobotSpheres& spheres) const override;
 
   int num_pairs() const { return static_cast<int>(pairs_.size()); }
 

@@ -33,17 +33,22 @@ int SemanticBarrier::append_rows(BarrierStep& step) const {
   int kept = 0;
   Jacobian3 J;
   Eigen::Vector3d grad;
-  for (const Row& r : rows_) {
+  for (int tag = 0; tag < static_cast<int>(rows_.size()); ++tag) {
+    const Row& r = rows_[tag];
     const Eigen::Vector3d x = step.kin.point(kFrameTcp, points_tcp_[r.point]);
     const geometry::Superquadric& sq = envelopes_[r.envelope].members[r.member];
     const double h = sq.inside_outside(x, grad) - 1.0;
     record(step.group_h, r.group, h);
     step.kin.point_jacobian(kFrameTcp, x, J);
     const RowVector7d a = grad.transpose() * J;
-    kept += step.rows.append(a, -envelopes_[r.envelope].alpha(h),
-                             RowInfo{kind(), &r.name, group_offset() + r.group, h});
+    kept += step.rows.append(a, -envelopes_[r.envelope].alpha(h), row_info(&r.name, r.group, h, tag));
   }
   return kept;
+}
+
+double SemanticBarrier::row_value(int tag, const Fr3Kinematics& kin, const RobotSpheres&) const {
+  const Row& r = rows_[tag];
+  return envelopes_[r.envelope].members[r.member].inside_outside(kin.point(kFrameTcp, points_tcp_[r.point])) - 1.0;
 }
 
 void SemanticBarrier::evaluate(const Fr3Kinematics& kin, const RobotSpheres&, double* group_h) const {

@@ -27,6 +27,7 @@ class SemanticBarrier : public Barrier {
   int max_rows() const override;
   int append_rows(BarrierStep& step) const override;
   void evaluate(const Fr3Kinematics& kin, const RobotSpheres& spheres, double* group_h) const override;
+  double row_value(int tag, const Fr3Kinematics& kin, const RobotSpheres& spheres) const override;
 
   int num_points() const { return static_cast<int>(points_tcp_.size()); }
 

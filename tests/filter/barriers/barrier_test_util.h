@@ -2,6 +2,9 @@
 // a velocity box so wide that no row counts as redundant.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -28,7 +31,11 @@ inline std::map<std::string, RowAt> rows_at(const Barrier& barrier, const Vector
   BarrierStep step{kin, spheres, rows, groups.data()};
   barrier.append_rows(step);
   std::map<std::string, RowAt> out;
-  for (int i = 0; i < rows.size(); ++i) out[*rows.info(i).name] = {rows.row(i), rows.rhs(i), rows.info(i).h, rows.info(i).group};
+  for (int i = 0; i < rows.size(); ++i) {
+    out[*rows.info(i).name] = {rows.row(i), rows.rhs(i), rows.info(i).h, rows.info(i).group};
+    // The row's value can be recomputed from its tag (the filter's discrete-time correction).
+    EXPECT_DOUBLE_EQ(barrier.row_value(rows.info(i).tag, kin, spheres), rows.info(i).h) << *rows.info(i).name;
+  }
   if (group_h) *group_h = groups;
   return out;
 }

@@ -19,7 +19,7 @@ ConstraintRows unit_box_rows(int capacity) {
 
 TEST(ConstraintRows, KeepsARowThatCanBindInsideTheBox) {
   ConstraintRows rows = unit_box_rows(4);
-  EXPECT_TRUE(rows.append(RowVector7d::Unit(0), -0.5, {BarrierKind::kLimit, &kName, 0, 0.5}));
+  EXPECT_TRUE(rows.append(RowVector7d::Unit(0), -0.5, {BarrierKind::kLimit, &kName, 0, 0.5, -1, -1}));
   EXPECT_EQ(rows.size(), 1);
   EXPECT_EQ(rows.rhs(0), -0.5);
   EXPECT_EQ(rows.info(0).name, &kName);
@@ -30,26 +30,26 @@ TEST(ConstraintRows, DropsARowThatHoldsEverywhereInTheBoxButCountsIt) {
   // u_0 + u_1 >= -2 holds for all u in [-1, 1]^7.
   RowVector7d a = RowVector7d::Zero();
   a[0] = a[1] = 1.0;
-  EXPECT_FALSE(rows.append(a, -2.0, {BarrierKind::kLimit, &kName, 0, 1.0}));
-  EXPECT_TRUE(rows.append(a, -1.9, {BarrierKind::kLimit, &kName, 0, 1.0}));
+  EXPECT_FALSE(rows.append(a, -2.0, {BarrierKind::kLimit, &kName, 0, 1.0, -1, -1}));
+  EXPECT_TRUE(rows.append(a, -1.9, {BarrierKind::kLimit, &kName, 0, 1.0, -1, -1}));
   EXPECT_EQ(rows.size(), 1);
   EXPECT_EQ(rows.candidates(), 2);
 }
 
 TEST(ConstraintRows, KeepsARowWithNaNSoTheSolverRejectsIt) {
   ConstraintRows rows = unit_box_rows(2);
-  EXPECT_TRUE(rows.append(RowVector7d::Unit(0), NAN, {BarrierKind::kLimit, &kName, 0, NAN}));
+  EXPECT_TRUE(rows.append(RowVector7d::Unit(0), NAN, {BarrierKind::kLimit, &kName, 0, NAN, -1, -1}));
 }
 
 TEST(ConstraintRows, ThrowsRatherThanDropBeyondCapacity) {
   ConstraintRows rows = unit_box_rows(1);
-  rows.append(RowVector7d::Unit(0), 0.5, {BarrierKind::kLimit, &kName, 0, 0.0});
-  EXPECT_THROW(rows.append(RowVector7d::Unit(1), 0.5, {BarrierKind::kLimit, &kName, 0, 0.0}), std::length_error);
+  rows.append(RowVector7d::Unit(0), 0.5, {BarrierKind::kLimit, &kName, 0, 0.0, -1, -1});
+  EXPECT_THROW(rows.append(RowVector7d::Unit(1), 0.5, {BarrierKind::kLimit, &kName, 0, 0.0, -1, -1}), std::length_error);
 }
 
 TEST(ConstraintRows, BeginForgetsThePreviousStep) {
   ConstraintRows rows = unit_box_rows(2);
-  rows.append(RowVector7d::Unit(0), 0.5, {BarrierKind::kLimit, &kName, 0, 0.0});
+  rows.append(RowVector7d::Unit(0), 0.5, {BarrierKind::kLimit, &kName, 0, 0.0, -1, -1});
   rows.begin(-Eigen::Matrix<double, 7, 1>::Ones(), Eigen::Matrix<double, 7, 1>::Ones());
   EXPECT_EQ(rows.size(), 0);
   EXPECT_EQ(rows.candidates(), 0);
