@@ -1,0 +1,272 @@
+#include "llm/synth/evaluation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/io.h"
+#include "llm/synth/query.h"
+
+#ifndef SEMSAFE_SOURCE_DATA_DIR
+#define SEMSAFE_SOURCE_DATA_DIR "."
+#endif
+
+namespace semsafe::llm {
+namespace {
+
+using nlohmann::json;
+
+std::string fail_at(const std::string& path, int line, const std::string& what) {
+  return path + ":" + std::to_string(line) + ": " + what;
+}
+
+template <typename T>
+T field(const json& row, const char* key, const std::string& path, int line) {
+  if (!row.contains(key)) throw EvalError(fail_at(path, line, std::string("missing field '") + key + "'"));
+  try {
+    return row.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw EvalError(fail_at(path, line, std::string("field '") + key + "' has the wrong type"));
+  }
+}
+
+double fraction(long num, long den, double if_empty) { return den == 0 ? if_empty : double(num) / double(den); }
+
+std::string pct(double f) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.0f", 100.0 * f);
+  return buf;
+}
+
+}  // namespace
+
+std::string data_dir() {
+  if (const char* d = std::getenv("SEMSAFE_DATA_DIR"); d && *d) return d;
+  return SEMSAFE_SOURCE_DATA_DIR;
+}
+
+CaseSet load_cases(const std::string& path) {
+  CaseSet cases;
+  cases.path = path;
+  std::string text;
+  try {
+    text = core::read_text_file(path);
+  } catch (const core::IoError& e) {
+    throw EvalError(e.what());
+  }
+  std::istringstream in(text);
+  std::string line_text;
+  std::set<std::pair<std::string, std::string>> seen_pairs;
+  std::set<std::string> seen_poses;
+  int line = 0;
+  while (std::getline(in, line_text)) {
+    ++line;
+    if (line_text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const json row = json::parse(line_text, nullptr, false);
+    if (row.is_discarded() || !row.is_object()) throw EvalError(fail_at(path, line, "not a JSON object"));
+    const auto kind = field<std::string>(row, "kind", path, line);
+    if (kind == "pair") {
+      PairCase c;
+      c.line = line;
+      c.held = field<std::string>(row, "held", path, line);
+      c.object = field<std::string>(row, "scene_object", path, line);
+      c.scene = row.contains("scene") ? field<std::string>(row, "scene", path, line) : "";
+      c.caution = field<bool>(row, "caution", path, line);
+      for (const auto& r : field<std::vector<std::string>>(row, "unsafe_relations", path, line)) {
+        const auto rel = context::parse_spatial_relation(r);
+        if (!rel) throw EvalError(fail_at(path, line, "unknown relation '" + r + "'"));
+        c.unsafe.set(static_cast<std::size_t>(*rel));
+      }
+      if (c.held.empty() || c.object.empty()) throw EvalError(fail_at(path, line, "empty held or scene_object"));
+      if (!seen_pairs.insert({c.held, c.object}).second)
+        throw EvalError(fail_at(path, line, "repeats the pair (" + c.held + ", " + c.object + ")"));
+      cases.pairs.push_back(c);
+    } else if (kind == "pose") {
+      PoseCase c;
+      c.line = line;
+      c.held = field<std::string>(row, "held", path, line);
+      c.constrained = field<bool>(row, "constrained_rotation", path, line);
+      if (!seen_poses.insert(c.held).second) throw EvalError(fail_at(path, line, "repeats the pose of " + c.held));
+      cases.poses.push_back(c);
+    } else {
+      throw EvalError(fail_at(path, line, "kind must be pair or pose (got '" + kind + "')"));
+    }
+  }
+  if (cases.pairs.empty() && cases.poses.empty()) throw EvalError(path + ": no rows");
+  return cases;
+}
+
+EvalReport evaluate(const CaseSet& cases, ConstraintSynthesizer& synthesizer) {
+  // One synthesis request per (held, scene) group; remember where each row's answer will be.
+  std::vector<SynthesisRequest> requests;
+  std::map<std::pair<std::string, std::string>, std::size_t> group;
+  std::map<std::string, std::size_t> first_group_of_held;
+  for (const auto& c : cases.pairs) {
+    auto [it, inserted] = group.emplace(std::make_pair(c.held, c.scene), requests.size());
+    if (inserted) {
+      requests.push_back({c.held, {}, ""});
+      first_group_of_held.emplace(c.held, it->second);
+    }
+    requests[it->second].objects.push_back(c.object);
+  }
+  for (const auto& p : cases.poses)
+    if (!first_group_of_held.count(p.held)) {
+      first_group_of_held.emplace(p.held, requests.size());
+      requests.push_back({p.held, {}, ""});
+    }
+  const std::vector<SynthesisResult> results = synthesizer.synthesize_all(requests);
+
+  EvalReport r;
+  r.synthesizer = synthesizer.name();
+  for (const auto& res : results) {
+    r.fallbacks += res.context.fallback_count();
+    r.stats.queries += res.stats.queries;
+    r.stats.completions += res.stats.completions;
+    r.stats.invalid_answers += res.stats.invalid_answers;
+    r.stats.failed_votes += res.stats.failed_votes;
+    r.stats.fallback_decisions += res.stats.fallback_decisions;
+    for (const auto& w : res.context.warnings) r.warnings.push_back(w);
+  }
+  for (const auto& c : cases.pairs) {
+    const auto& ctx = results[group.at({c.held, c.scene})].context;
+    const std::string who = json_quote(c.held) + " / " + json_quote(c.object);
+    for (int i = 0; i < context::kNumSpatialRelations; ++i) {
+      const bool truth = c.unsafe.test(static_cast<std::size_t>(i));
+      const bool said = ctx.is_unsafe(c.object, static_cast<context::SpatialRelation>(i));
+      const std::string rel(context::spatial_relation_names()[i]);
+      if (truth && said) ++r.true_positives;
+      if (!truth && said) {
+        ++r.false_positives;
+        r.mistakes.push_back("false positive: " + who + " " + rel + " (line " + std::to_string(c.line) + ")");
+      }
+      if (truth && !said) {
+        ++r.false_negatives;
+        r.mistakes.push_back("false negative: " + who + " " + rel + " (line " + std::to_string(c.line) + ")");
+      }
+    }
+    const bool caution = ctx.has_caution(c.object);
+    if (caution == c.caution)
+      ++r.caution_correct;
+    else
+      r.mistakes.push_back("caution: " + who + " expected " + (c.caution ? "on" : "off") + " (line " +
+                           std::to_string(c.line) + ")");
+  }
+  for (const auto& p : cases.poses) {
+    const auto& ctx = results[first_group_of_held.at(p.held)].context;
+    const bool constrained = ctx.rotation == context::Rotation::kConstrained;
+    if (constrained == p.constrained)
+      ++r.pose_correct;
+    else
+      r.mistakes.push_back("pose: " + json_quote(p.held) + " expected " + (p.constrained ? "constrained" : "free") +
+                           " (line " + std::to_string(p.line) + ")");
+  }
+  r.pair_rows = static_cast<long>(cases.pairs.size());
+  r.pose_rows = static_cast<long>(cases.poses.size());
+  r.precision = fraction(r.true_positives, r.true_positives + r.false_positives, 1.0);
+  r.recall = fraction(r.true_positives, r.true_positives + r.false_negatives, 1.0);
+  r.caution_accuracy = fraction(r.caution_correct, r.pair_rows, 1.0);
+  r.pose_accuracy = fraction(r.pose_correct, r.pose_rows, 1.0);
+  return r;
+}
+
+json to_json(const EvalReport& r) {
+  return {{"precision", r.precision},
+          {"recall", r.recall},
+          {"caution_accuracy", r.caution_accuracy},
+          {"pose_accuracy", r.pose_accuracy},
+          {"fallbacks", r.fallbacks},
+          {"synthesizer", r.synthesizer},
+          {"counts",
+           {{"true_positives", r.true_positives},
+            {"false_positives", r.false_positives},
+            {"false_negatives", r.false_negatives},
+            {"pair_rows", r.pair_rows},
+            {"pose_rows", r.pose_rows},
+            {"caution_correct", r.caution_correct},
+            {"pose_correct", r.pose_correct}}},
+          {"synthesis",
+           {{"queries", r.stats.queries},
+            {"completions", r.stats.completions},
+            {"invalid_answers", r.stats.invalid_answers},
+            {"failed_votes", r.stats.failed_votes},
+            {"fallback_decisions", r.stats.fallback_decisions}}},
+          {"mistakes", r.mistakes},
+          {"warnings", r.warnings}};
+}
+
+std::string synth_context_json(const LlmConfig& config, const SynthesisRequest& request) {
+  auto synthesizer = make_synthesizer(config);
+  const SynthesisResult res = synthesizer->synthesize(request);
+  return context::to_json(res.context).dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+EvalReport run_eval_synth(const LlmConfig& config, const std::string& cases_path, const std::string& out_dir) {
+  const CaseSet cases = load_cases(cases_path);
+  auto synthesizer = make_synthesizer(config);
+  EvalReport report = evaluate(cases, *synthesizer);
+  if (!out_dir.empty()) {
+    json j = to_json(report);
+    j["cases"] = cases_path;
+    j["config"] = to_json(config);
+    core::write_file_atomic(out_dir + "/eval_synth.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  }
+  return report;
+}
+
+std::string run_table1(const LlmConfig& config, const std::string& cases_path, const std::string& out_path,
+                       const std::string& command) {
+  const CaseSet cases = load_cases(cases_path);
+  long triples = 0;
+  for (const auto& c : cases.pairs) triples += static_cast<long>(c.unsafe.count());
+  long negatives = 0;
+  for (const auto& c : cases.pairs) negatives += c.unsafe.none();
+
+  std::vector<std::pair<std::string, EvalReport>> rows;
+  for (Strategy s : {Strategy::kSingle, Strategy::kMulti}) {
+    LlmConfig c = config;
+    c.voting.strategy = s;
+    auto synthesizer = make_synthesizer(c);
+    rows.emplace_back(s == Strategy::kSingle ? "Single-prompt" : "Multi-prompt", evaluate(cases, *synthesizer));
+  }
+  const bool offline = config.backend == BackendKind::kOffline;
+  std::ostringstream md;
+  md << "# Table I: single- vs multi-prompt semantic constraint synthesis\n\n";
+  if (offline)
+    md << "**Backend: offline** (the embedded common-sense reasoner of `llm/synth/offline_reasoner.h`; no "
+          "remote model was configured, so no LLM was queried). The offline reasoner judges every "
+          "(scene object, relation) pair directly and deterministically: it ignores the prompting "
+          "strategy and the vote count, so both rows are the same measurement.\n\n";
+  else
+    md << "**Backend: " << rows[0].second.synthesizer << "** / " << rows[1].second.synthesizer
+       << " (OpenAI-compatible server at `" << config.openai.base_url << "`, cache mode "
+       << to_string(config.cache.mode) << ").\n\n";
+  md << "Dataset: `" << cases_path << "`: " << cases.pairs.size() << " pair rows (" << negatives
+     << " negatives), " << triples << " unsafe (held, object, relation) triples, " << cases.poses.size()
+     << " pose rows.\n\n";
+  md << "| Prompting strategy | Precision (%) | Recall (%) | Caution acc. (%) | Pose acc. (%) | Fallbacks | "
+        "Paper precision (%) | Paper recall (%) |\n";
+  md << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  const char* paper[2][2] = {{"29", "78"}, {"60", "99"}};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const EvalReport& r = rows[i].second;
+    md << "| " << rows[i].first << " | " << pct(r.precision) << " | " << pct(r.recall) << " | "
+       << pct(r.caution_accuracy) << " | " << pct(r.pose_accuracy) << " | " << r.fallbacks << " | "
+       << paper[i][0] << " | " << paper[i][1] << " |\n";
+  }
+  md << "\nPaper values: Table I of the paper (GPT-4o on the authors' dataset of over 50 constraints, "
+        "which is not public); this table's dataset is the repository's own, so the numbers are not "
+        "directly comparable.";
+  if (offline)
+    md << " The offline reasoner's rules and this dataset were written by the same author from the same "
+          "relation semantics (`llm/data/README.md`), the dataset first; its score measures their "
+          "consistency, not an LLM's common sense.";
+  md << "\n\nGenerated by `" << command << "`.\n";
+  core::write_file_atomic(out_path, md.str());
+  return md.str();
+}
+
+}  // namespace semsafe::llm

@@ -1,0 +1,69 @@
+// Scoring a synthesizer against a ground-truth file (llm/data/constraints.jsonl format): precision
+// and recall over (held, scene object, relation) triples, caution and pose accuracy, fallbacks;
+// and the actions behind `semsafe synth`, `semsafe eval-synth` and `semsafe bench table1`.
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "llm/synth/knowledge_base.h"
+#include "llm/synth/llm_config.h"
+#include "llm/synth/synthesizer.h"
+
+namespace semsafe::llm {
+
+struct EvalError : std::runtime_error { using std::runtime_error::runtime_error; };
+
+struct PairCase {
+  std::string scene, held, object;   // scene: grouping tag ("" when absent)
+  RelationSet unsafe;
+  bool caution = false;
+  int line = 0;
+};
+struct PoseCase {
+  std::string held;
+  bool constrained = false;
+  int line = 0;
+};
+struct CaseSet {
+  std::string path;
+  std::vector<PairCase> pairs;
+  std::vector<PoseCase> poses;
+};
+
+// Throws EvalError "PATH:LINE: problem" for a malformed row or a repeated (held, object) pair.
+CaseSet load_cases(const std::string& path);
+
+struct EvalReport {
+  std::string synthesizer;
+  double precision = 0, recall = 0, caution_accuracy = 0, pose_accuracy = 0;   // fractions in [0, 1]
+  long fallbacks = 0;                     // decisions in all synthesised contexts marked kFallback
+  long true_positives = 0, false_positives = 0, false_negatives = 0;
+  long pair_rows = 0, pose_rows = 0, caution_correct = 0, pose_correct = 0;
+  SynthesisStats stats;                   // summed over all synthesis requests
+  std::vector<std::string> mistakes;      // one line per wrong triple, caution or pose
+  std::vector<std::string> warnings;      // from the synthesised contexts
+};
+
+// Synthesises one context per (held, scene) group of pair rows (pose-only helds get a request
+// without objects) in one batch, and scores it. Precision is 1 when nothing is predicted.
+EvalReport evaluate(const CaseSet& cases, ConstraintSynthesizer& synthesizer);
+nlohmann::json to_json(const EvalReport& r);
+
+// `semsafe synth`: the semantic context JSON (context::to_json) as text.
+std::string synth_context_json(const LlmConfig& config, const SynthesisRequest& request);
+
+// `semsafe eval-synth`: evaluates and, when out_dir is not empty, writes out_dir/eval_synth.json.
+EvalReport run_eval_synth(const LlmConfig& config, const std::string& cases_path, const std::string& out_dir);
+
+// `semsafe bench table1`: both strategies with the configured backend, as Markdown written
+// atomically to out_path; returns the Markdown. `command` is quoted in the table's notes.
+std::string run_table1(const LlmConfig& config, const std::string& cases_path, const std::string& out_path,
+                       const std::string& command);
+
+// Where the repository's data lives: $SEMSAFE_DATA_DIR, else the source tree this was built from.
+std::string data_dir();
+
+}  // namespace semsafe::llm
