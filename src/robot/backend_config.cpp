@@ -4,6 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include "robot/mujoco_backend.h"
+#include "robot/realtime/shaped_backend.h"
+#ifdef SEMSAFE_HAVE_LIBFRANKA
+#include "robot/franka/franka_backend_factory.h"
+#endif
 
 namespace semsafe::robot {
 namespace {
@@ -41,16 +45,35 @@ BackendConfig parse_backend_config(const nlohmann::json& j, const std::string& w
   if (c.backend == "franka" && c.robot_ip.empty()) throw ConfigError(where + ": backend 'franka' needs 'robot_ip'");
   if (c.backend != "mujoco" && c.backend != "franka")
     throw ConfigError(where + ": unknown backend '" + c.backend + "' (mujoco, franka)");
+  // The real-time layer and the real robot's settings (issue: real-FR3 backend).
+  if (j.contains("realtime")) c.realtime = realtime::parse_realtime_config(j["realtime"], where + " realtime");
+  c.realtime.filter_rate_hz = c.control_rate_hz;
+  if (c.backend == "franka" || c.realtime.in_simulation) realtime::validate_realtime_config(c.realtime, where);
+  if (c.realtime.in_simulation && c.backend == "mujoco" && std::fmod(c.physics_rate_hz, 1000.0) != 0.0)
+    throw ConfigError(where + ": realtime 'enabled' needs physics_rate_hz a multiple of 1000 (a 1 ms layer tick)");
+  if (j.contains("franka")) c.franka = parse_franka_settings(j["franka"], where + " franka");
   return c;
 }
 
 std::unique_ptr<RobotBackend> make_backend(const BackendConfig& config, const sim::SimModel* sim) {
   if (config.backend == "mujoco") {
     if (!sim) throw ConfigError("robot: the mujoco backend needs a scene model");
-    return std::make_unique<MujocoBackend>(*sim, config);
+    if (!config.realtime.in_simulation) return std::make_unique<MujocoBackend>(*sim, config);
+    // The real arm's arrangement in simulation: MuJoCo ticking at 1 kHz under the real-time layer.
+    BackendConfig inner = config;
+    inner.control_rate_hz = 1000.0;
+    realtime::RealtimeConfig layer = config.realtime;
+    layer.filter_rate_hz = config.control_rate_hz;
+    return std::make_unique<realtime::ShapedBackend>(std::make_unique<MujocoBackend>(*sim, inner), layer);
   }
-  if (config.backend == "franka")
+  if (config.backend == "franka") {
+    if (config.robot_ip.empty()) throw ConfigError("robot: backend 'franka' needs 'robot_ip'");
+#ifdef SEMSAFE_HAVE_LIBFRANKA
+    return make_franka_backend(config);
+#else
     throw ConfigError("robot: backend 'franka' is not part of this build (libfranka was not found at configure time)");
+#endif
+  }
   throw ConfigError("robot: unknown backend '" + config.backend + "' (mujoco, franka)");
 }
 

@@ -1,6 +1,7 @@
 // Configuration of the robot backend, read from the "robot" object of a run configuration:
 //   {"backend": "mujoco", "control_rate_hz": 45, "physics_rate_hz": 1000, "initial_pose": "ready"}
-// Changing "backend" to "franka" (with "robot_ip") moves the same run onto the real FR3.
+// Changing "backend" to "franka" (with "robot_ip") moves the same run onto the real FR3; there
+// control_rate_hz is the filter's rate and a 1 kHz real-time layer ("realtime") sits in between.
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
@@ -9,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "robot/franka/franka_settings.h"
+#include "robot/realtime/realtime_config.h"
 #include "robot/robot_backend.h"
 
 namespace semsafe::sim { class SimModel; }
@@ -25,13 +28,18 @@ struct BackendConfig {
   bool gravity_compensation = true;
   double max_tracking_error_rad = 0.1; // anti-windup of the servo reference
   std::string robot_ip;                // franka only
+  // "realtime": {"watchdog_s", "limit_margin", "velocity_scale", "interpolation", "enabled"}: the
+  // 1 kHz layer of the franka backend; with "enabled": true the mujoco backend runs it too, over
+  // 1 kHz physics. Its filter_rate_hz is control_rate_hz.
+  realtime::RealtimeConfig realtime;
+  FrankaSettings franka;               // "franka": collision thresholds, load, gripper (franka only)
 };
 
 // Reads and validates; throws ConfigError("<where>: <field>: <problem>").
 BackendConfig parse_backend_config(const nlohmann::json& j, const std::string& where);
 
 // Creates the configured backend. The MuJoCo backend simulates `sim` (required for it). Throws
-// ConfigError for an unknown backend or one this build does not include.
+// ConfigError for an unknown backend or one this build does not include (franka without libfranka).
 std::unique_ptr<RobotBackend> make_backend(const BackendConfig& config, const sim::SimModel* sim);
 
 }  // namespace semsafe::robot
