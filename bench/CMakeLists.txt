@@ -1,4 +1,7 @@
-# bench/: benchmark programs (Google Benchmark) and, later, the benchmark runner.
+# bench/: the benchmark runner (a library the CLI uses) and the benchmark programs
+# (Google Benchmark), one bench/<area>.cmake per area.
+add_subdirectory(runner)
+
 if(NOT SEMSAFE_BUILD_BENCH)
   return()
 endif()

@@ -1,0 +1,260 @@
+#include "bench/runner/episode.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "bench/runner/episode_log.h"
+#include "bench/runner/ground_truth_context.h"
+#include "bench/runner/ground_truth_objects.h"
+#include "core/io.h"
+#include "envelopes/bounding_fitter.h"
+#include "filter/safety_filter.h"
+#include "filter/semantic_adapter.h"
+#include "robot/mujoco_backend.h"
+
+namespace semsafe::runner {
+namespace {
+
+using filter::Vector7d;
+
+Vector7d to_vec(const robot::Joints& a) { return Eigen::Map<const Vector7d>(a.data()); }
+robot::Joints to_joints(const Vector7d& v) {
+  robot::Joints a;
+  for (int j = 0; j < 7; ++j) a[j] = v[j];
+  return a;
+}
+std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// The held object as the filter sees it: each part's bounding box in the TCP frame.
+filter::HeldObject filter_held_object(const sim::HeldObject& held) {
+  std::vector<filter::HeldPartBox> boxes;
+  for (const auto& p : held.parts) {
+    filter::HeldPartBox b;
+    b.center_tcp = p.pose.translation();
+    b.rotation_tcp = p.pose.linear();
+    b.half_extents = p.size;   // box/ellipsoid half-extents; cylinder (r, r, h/2); sphere (r, r, r)
+    boxes.push_back(b);
+  }
+  return filter::make_held_object(held.name, boxes);
+}
+
+context::SemanticContext geometric_only(context::SemanticContext c) {
+  c.unsafe_relations.clear();
+  c.caution.clear();
+  c.rotation = context::Rotation::kFree;
+  return c;
+}
+
+double json_number(const nlohmann::json& j, const char* key, double fallback, const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_number()) throw robot::ConfigError(where + ": '" + key + "' must be a number");
+  return j[key].get<double>();
+}
+
+double finite_or_null_guard(double h) { return std::isfinite(h) ? h : std::numeric_limits<double>::infinity(); }
+
+}  // namespace
+
+const char* to_string(FilterMode m) {
+  switch (m) {
+    case FilterMode::kNone: return "none";
+    case FilterMode::kGeometric: return "geometric";
+    case FilterMode::kSemantic: return "semantic";
+  }
+  return "none";
+}
+
+FilterMode parse_filter_mode(const std::string& s) {
+  if (s == "none") return FilterMode::kNone;
+  if (s == "geometric" || s == "nominal") return FilterMode::kGeometric;
+  if (s == "semantic") return FilterMode::kSemantic;
+  throw robot::ConfigError("unknown filter '" + s + "' (none, geometric, semantic)");
+}
+
+void apply_config_file(const std::string& path, EpisodeConfig& c) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(core::read_text_file(path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw robot::ConfigError(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const core::IoError& e) {
+    throw robot::ConfigError(e.what());
+  }
+  if (!j.is_object()) throw robot::ConfigError(path + ": must be a JSON object");
+  for (const auto& [key, value] : j.items())
+    if (key != "robot" && key != "filter" && key != "teleop" && key != "episode")
+      throw robot::ConfigError(path + ": unknown section '" + key + "' (robot, filter, teleop, episode)");
+  if (j.contains("robot")) c.robot = robot::parse_backend_config(j["robot"], path + ": robot");
+  if (j.contains("filter")) {
+    try {
+      c.filter_settings = filter::filter_settings_from_json(j["filter"]);
+    } catch (const filter::SettingsError& e) {
+      throw robot::ConfigError(path + ": filter: " + e.what());
+    }
+  }
+  if (j.contains("teleop")) {
+    const auto& t = j["teleop"];
+    const std::string where = path + ": teleop";
+    c.teleop.max_speed_m_s = json_number(t, "max_speed_m_s", c.teleop.max_speed_m_s, where);
+    c.teleop.lowpass_tau_s = json_number(t, "lowpass_tau_s", c.teleop.lowpass_tau_s, where);
+    c.teleop.noise_m_s = json_number(t, "noise_m_s", c.teleop.noise_m_s, where);
+    c.teleop.rotation_rate_rad_s = json_number(t, "rotation_rate_rad_s", c.teleop.rotation_rate_rad_s, where);
+  }
+  if (j.contains("episode")) {
+    const double steps = json_number(j["episode"], "steps", c.steps, path + ": episode");
+    if (steps < 1) throw robot::ConfigError(path + ": episode: 'steps' must be at least 1");
+    c.steps = static_cast<int>(steps);
+  }
+}
+
+nlohmann::json to_json(const EpisodeConfig& c) {
+  return {{"scene", c.scene}, {"seed", c.seed}, {"held", c.held}, {"filter", to_string(c.filter)},
+          {"monitor", c.monitor}, {"steps", c.steps}, {"context_path", c.context_path},
+          {"robot", {{"backend", c.robot.backend}, {"control_rate_hz", c.robot.control_rate_hz},
+                     {"physics_rate_hz", c.robot.physics_rate_hz}, {"initial_pose", c.robot.initial_pose}}},
+          {"filter_settings", filter::to_json(c.filter_settings)},
+          {"teleop", {{"max_speed_m_s", c.teleop.max_speed_m_s}, {"lowpass_tau_s", c.teleop.lowpass_tau_s},
+                      {"noise_m_s", c.teleop.noise_m_s}, {"rotation_rate_rad_s", c.teleop.rotation_rate_rad_s}}}};
+}
+
+EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir) {
+  // Scene, model and backend.
+  const auto scene = sim::load_scene(config.scene, config.seed);
+  const auto held = sim::load_held_object(config.held);
+  const auto sim_model = sim::SimModel::build(scene, held);
+  if (config.robot.backend != "mujoco")
+    throw robot::ConfigError("run: episodes with ground-truth logging need the mujoco backend");
+  robot::BackendConfig robot_config = config.robot;
+  robot::MujocoBackend backend(*sim_model, robot_config);
+  const double dt = backend.control_period_s();
+
+  // Envelopes from the ground-truth geometry, the semantic context, the filters.
+  const auto context = config.context_path.empty()
+                           ? ground_truth_context(config.cases_path.empty() ? default_cases_path() : config.cases_path,
+                                                  config.held, scene.labels())
+                           : context::load_context(config.context_path);
+  const envelopes::BoundingSuperquadricFitter fitter;
+  const auto env = envelopes::build_envelopes(ground_truth_objects(scene, config.surface_spacing_m), context,
+                                              envelope_workspace(scene), fitter);
+  filter::FilterSettings settings = config.filter_settings;
+  settings.dt_s = dt;
+  const auto held_for_filter = filter_held_object(held);
+  // The semantic filter always runs to report every barrier; it acts only in semantic mode.
+  filter::SafetyFilter semantic(settings, filter::make_filter_scene(env, context, settings, held_for_filter));
+  envelopes::Envelopes geometric_env = env;
+  geometric_env.semantic.clear();
+  filter::SafetyFilter geometric(settings, filter::make_filter_scene(geometric_env, geometric_only(context), settings,
+                                                                      held_for_filter));
+  filter::SafetyFilter& acting = config.filter == FilterMode::kGeometric ? geometric : semantic;
+  const bool filtering = config.filter != FilterMode::kNone && !config.monitor;
+
+  filter::DiffIk ik(config.ik);
+  filter::Fr3Kinematics kin;
+  const Vector7d q0 = to_vec(backend.read_state().q);
+  kin.update(q0);
+  semantic.capture_desired_rotation(q0);
+  geometric.capture_desired_rotation(q0);
+  ScriptedTeleoperator teleop(crossing_waypoints(scene, kin.origin(filter::kFrameTcp), config.seed), config.teleop,
+                              config.seed);
+
+  core::make_directories(out_dir);
+  EpisodeLog log(out_dir + "/steps.jsonl");
+  const auto& names = acting.group_names();
+  BarrierStats stats;
+  std::vector<double> solve_us, step_us, deviation, angular_speed;
+  auto result = acting.make_result();
+  std::vector<double> group_h;
+  int relaxed = 0, stops = 0;
+  Eigen::Matrix3d R_prev = kin.rotation(filter::kFrameTcp);
+
+  for (int step = 0; step < config.steps; ++step) {
+    const auto state = backend.read_state();
+    const Vector7d q = to_vec(state.q);
+    kin.update(q);
+    const Eigen::Vector3d tcp = kin.origin(filter::kFrameTcp);
+    const Twist twist = teleop.command(tcp, dt);
+    filter::Vector6d xdot;
+    xdot << twist.linear, twist.angular;
+    const Vector7d u_cmd = ik.solve(q, xdot);
+
+    Vector7d u_cert = u_cmd;
+    if (config.filter != FilterMode::kNone) {
+      acting.certify(q, u_cmd, result);
+      if (filtering) u_cert = result.u_cert;
+      relaxed += result.status == filter::FilterStatus::kRelaxed;
+      stops += result.status == filter::FilterStatus::kSafeStop;
+      solve_us.push_back(result.solve_us);
+      step_us.push_back(result.step_us);
+    }
+    semantic.evaluate(q, group_h);
+
+    const Eigen::Matrix3d R = kin.rotation(filter::kFrameTcp);
+    const double omega = Eigen::AngleAxisd(R * R_prev.transpose()).angle() / dt;
+    R_prev = R;
+    if (step > 0) angular_speed.push_back(omega);
+    deviation.push_back((u_cert - u_cmd).norm());
+
+    nlohmann::json row;
+    row["t"] = state.time_s;
+    row["q"] = to_std(q);
+    row["tcp"] = {tcp.x(), tcp.y(), tcp.z()};
+    const Eigen::Quaterniond quat(R);
+    row["tcp_quat"] = {quat.w(), quat.x(), quat.y(), quat.z()};
+    row["tcp_angular_speed"] = omega;
+    row["u_cmd"] = to_std(u_cmd);
+    row["u_cert"] = to_std(u_cert);
+    if (config.filter != FilterMode::kNone) {
+      row["status"] = filter::to_string(result.status);
+      if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;
+      row["u_filter"] = to_std(result.u_cert);
+      row["slack_sem"] = result.slack_sem;
+      row["slack_env"] = result.slack_env;
+      row["solve_us"] = result.solve_us;
+      row["candidates"] = result.num_candidates;
+      nlohmann::json active = nlohmann::json::array();
+      for (const auto& r : result.rows)
+        if (r.active) active.push_back(*r.name);
+      row["active"] = active;
+    }
+    for (size_t g = 0; g < semantic.group_names().size(); ++g) {
+      row[semantic.group_names()[g]] = group_h[g];
+      stats.add(semantic.group_names()[g], finite_or_null_guard(group_h[g]));
+    }
+    log.write(row);
+
+    backend.send_velocity(to_joints(u_cert));
+    backend.wait_for_tick();
+  }
+  (void)names;
+  log.finish();
+
+  EpisodeSummary s;
+  s.relaxed_steps = relaxed;
+  s.safe_stops = stops;
+  s.min_h_sem = stats.min_with_prefix("h_sem_");
+  s.min_h_env = stats.min_with_prefix("h_env_");
+  s.min_h_self = stats.min_with_prefix("h_self_");
+  s.min_h_lim = stats.min_with_prefix("h_lim_");
+  auto json_min = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json minima;
+  for (const auto& [name, h] : stats.minima()) minima[name] = json_min(h);
+  s.json = {{"scene", scene.name}, {"seed", config.seed}, {"held", config.held},
+            {"filter", to_string(config.filter)}, {"monitor", config.monitor},
+            {"model", sim_model->identity()}, {"steps", config.steps}, {"control_period_s", dt},
+            {"waypoints", teleop.waypoints().size()}, {"waypoints_reached", teleop.waypoints_reached()},
+            {"relaxed_steps", relaxed}, {"safe_stops", stops},
+            {"min_h", {{"sem", json_min(s.min_h_sem)}, {"env", json_min(s.min_h_env)},
+                       {"self", json_min(s.min_h_self)}, {"lim", json_min(s.min_h_lim)}}},
+            {"min_h_by_barrier", minima},
+            {"solve_us", to_json(percentiles(solve_us))}, {"filter_step_us", to_json(percentiles(step_us))},
+            {"deviation_norm", to_json(percentiles(deviation))},
+            {"tcp_angular_speed", to_json(percentiles(angular_speed))},
+            {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()}};
+  core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/config.json", to_json(config).dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/summary.json", s.json.dump(2) + "\n");
+  return s;
+}
+
+}  // namespace semsafe::runner

@@ -1,0 +1,53 @@
+// One closed-loop episode: a scripted teleoperator drives the simulated FR3 through differential
+// IK and the safety filter (none, geometric or semantic), and every step is logged with the
+// values of all barriers. Used by `semsafe run` and by the benchmark runner.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "bench/runner/teleoperator.h"
+#include "filter/diff_ik.h"
+#include "filter/filter_settings.h"
+#include "robot/backend_config.h"
+
+namespace semsafe::runner {
+
+enum class FilterMode { kNone, kGeometric, kSemantic };
+const char* to_string(FilterMode m);
+FilterMode parse_filter_mode(const std::string& s);   // throws robot::ConfigError
+
+struct EpisodeConfig {
+  std::string scene = "laptop_books";
+  std::uint64_t seed = 1;              // placement, teleoperator noise and waypoint jitter
+  std::string held = "cup of water";
+  FilterMode filter = FilterMode::kSemantic;
+  bool monitor = false;                // run unfiltered, log what the filter would have done
+  int steps = 1350;                    // 30 s at 45 Hz
+  std::string context_path;            // semantic context JSON; empty: the dataset's ground truth
+  std::string cases_path;              // ground-truth dataset (default llm/data/constraints.jsonl)
+  robot::BackendConfig robot;
+  filter::FilterSettings filter_settings;
+  filter::DiffIkSettings ik;
+  TeleopSettings teleop;
+  double surface_spacing_m = 0.01;     // ground-truth point density for the envelopes
+};
+
+// Reads a run configuration: {"robot": {...}, "filter": {...}, "teleop": {...}, "episode":
+// {"steps": N}}; missing keys keep the defaults. Throws robot::ConfigError("PATH: ...").
+void apply_config_file(const std::string& path, EpisodeConfig& config);
+nlohmann::json to_json(const EpisodeConfig& config);
+
+struct EpisodeSummary {
+  nlohmann::json json;                 // what summary.json holds
+  int relaxed_steps = 0, safe_stops = 0;
+  double min_h_sem = 0, min_h_env = 0, min_h_self = 0, min_h_lim = 0;   // +inf when a kind is absent
+};
+
+// Runs the episode and writes out_dir/{steps.jsonl, summary.json, context.json, config.json}
+// (each atomically; summary.json last). Throws with a one-line message on bad input.
+EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir);
+
+}  // namespace semsafe::runner

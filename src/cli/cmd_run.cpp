@@ -1,0 +1,53 @@
+// `semsafe run`: one closed-loop episode (teleoperator -> differential IK -> filter -> robot).
+#include <cmath>
+#include <cstdio>
+
+#include "bench/runner/episode.h"
+#include "cli/commands.h"
+
+namespace semsafe::cli {
+
+void register_run_commands(CLI::App& app) {
+  struct Options {
+    runner::EpisodeConfig episode;
+    std::string filter = "semantic", filter_mode = "enforce", op = "teleop", config, backend, out;
+    int steps = 0;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("run", "Run one closed-loop episode through the safety filter");
+  cmd->add_option("--scene", opt->episode.scene, "Scene name or path")->capture_default_str();
+  cmd->add_option("--held", opt->episode.held, "Held object ('none' for empty-handed)")->capture_default_str();
+  cmd->add_option("--filter", opt->filter, "none | geometric | semantic")->capture_default_str();
+  cmd->add_option("--filter-mode", opt->filter_mode,
+                  "enforce | monitor (run unfiltered, log what the filter would have done)")->capture_default_str();
+  cmd->add_option("--operator", opt->op, "Command source: teleop (scripted teleoperator)")->capture_default_str();
+  cmd->add_option("--seed", opt->episode.seed, "Scene layout and operator seed")->capture_default_str();
+  cmd->add_option("--steps", opt->steps, "Control steps (default 1350 = 30 s at 45 Hz, or the config's)");
+  cmd->add_option("--context", opt->episode.context_path,
+                  "Semantic context JSON (default: the ground truth of llm/data/constraints.jsonl)");
+  cmd->add_option("--config", opt->config, "Run configuration JSON (robot, filter, teleop, episode)");
+  cmd->add_option("--backend", opt->backend, "Override the configuration's robot backend (mujoco, franka)");
+  cmd->add_option("--out", opt->out, "Output directory")->required();
+  cmd->callback([opt] {
+    run_guarded("run", [opt] {
+      auto& e = opt->episode;
+      if (!opt->config.empty()) runner::apply_config_file(opt->config, e);
+      if (!opt->backend.empty()) e.robot.backend = opt->backend;
+      if (opt->steps > 0) e.steps = opt->steps;
+      e.filter = runner::parse_filter_mode(opt->filter);
+      if (opt->filter_mode != "enforce" && opt->filter_mode != "monitor")
+        throw std::runtime_error("--filter-mode: unknown mode '" + opt->filter_mode + "' (enforce, monitor)");
+      e.monitor = opt->filter_mode == "monitor";
+      if (opt->op != "teleop") throw std::runtime_error("--operator: unknown operator '" + opt->op + "' (teleop)");
+      const auto s = runner::run_episode(e, opt->out);
+      std::printf("run: %s held=%s filter=%s%s seed=%llu: %d steps, min h sem %.4g env %.4g self %.4g lim %.4g, "
+                  "relaxed %d, safe stops %d -> %s\n",
+                  e.scene.c_str(), e.held.c_str(), runner::to_string(e.filter), e.monitor ? " (monitor)" : "",
+                  static_cast<unsigned long long>(e.seed), e.steps, s.min_h_sem, s.min_h_env, s.min_h_self,
+                  s.min_h_lim, s.relaxed_steps, s.safe_stops, opt->out.c_str());
+      return 0;
+    });
+  });
+}
+
+}  // namespace semsafe::cli
