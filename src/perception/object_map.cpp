@@ -68,6 +68,10 @@ struct MapBuilder::State {
   std::vector<std::string> warnings;
   std::map<std::string, SkipStats> skipped;   // by label
   int unlabelled = 0;
+  // Scratch buffers reused across segments and frames.
+  Cloud lifted;
+  VoxelGrid downsample_grid{1.0f};
+  OutlierWorkspace outlier_ws;
 
   // Best track for an observation, or -1: overlap score with a bonus for label agreement.
   int associate(const Observation& obs) const {
@@ -126,16 +130,18 @@ void MapBuilder::add_frame(const RgbdFrame& frame, const CameraIntrinsics& k, co
     if (cfg.mask_erosion_px > 0) {
       const cv::Mat kernel = cv::getStructuringElement(
           cv::MORPH_ELLIPSE, cv::Size(2 * cfg.mask_erosion_px + 1, 2 * cfg.mask_erosion_px + 1));
-      cv::erode(seg.mask, seg.mask, kernel);
+      cv::erode(seg.materialized_mask(), seg.mask, kernel);
     }
-    obs.points = voxel_downsample(backproject(frame.depth_m, seg.mask, seg.bbox, k, frame.T_world_cam, opts), cfg.voxel_m);
+    s.lifted.clear();
+    backproject_segment(frame.depth_m, seg, k, frame.T_world_cam, opts, s.lifted);
+    voxel_downsample(s.lifted, cfg.voxel_m, s.downsample_grid, obs.points);
     if (static_cast<int>(obs.points.size()) < cfg.min_segment_points) {
       auto& stats = s.skipped[obs.label];
       ++stats.count;
       stats.frames.insert(frame.index);
       continue;
     }
-    obs.points = remove_statistical_outliers(obs.points, cfg.outlier_k, cfg.outlier_std_mul);
+    obs.points = remove_statistical_outliers(obs.points, cfg.outlier_k, cfg.outlier_std_mul, cfg.outlier_radius_m, s.outlier_ws);
     obs.box = bounds(obs.points);
     observations.push_back(std::move(obs));
   }
@@ -201,7 +207,7 @@ MapResult MapBuilder::finish() const {
     o.confidence = t.votes.empty() ? 0.0 : t.votes.at(o.label) / static_cast<double>(t.detections);
     o.supporting_frames = static_cast<int>(t.frames.size());
     o.detections = t.detections;
-    o.cloud = remove_statistical_outliers(t.grid.centroids(), cfg.outlier_k, cfg.outlier_std_mul);
+    o.cloud = remove_statistical_outliers(t.grid.centroids(), cfg.outlier_k, cfg.outlier_std_mul, cfg.outlier_radius_m);
     if (o.supporting_frames < cfg.min_supporting_frames) {
       DroppedObject d;
       d.label = o.label;

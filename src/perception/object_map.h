@@ -26,6 +26,7 @@ struct MapperConfig {
   int min_segment_points = 10;           // after downsampling; smaller segments are skipped (and counted)
   int outlier_k = 8;                     // statistical outlier removal per segment and per object
   double outlier_std_mul = 2.5;
+  float outlier_radius_m = 0.03;         // neighbour search radius of the outlier removal (>= 3 voxels)
   float association_radius_m = 0.015f;   // a segment point "overlaps" an object within this distance
   double min_overlap = 0.25;             // share of segment points near the object to associate
   double min_overlap_label_mismatch = 0.7;   // ... when the labels disagree

@@ -4,8 +4,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
-#include <unordered_set>
+#include <stdexcept>
 
 namespace semsafe::perception {
 
@@ -37,14 +38,61 @@ Cloud backproject(const cv::Mat& depth_m, const cv::Mat& mask, const cv::Rect& r
   return out;
 }
 
+void backproject_segment(const cv::Mat& depth_m, const Segment& segment, const CameraIntrinsics& k,
+                         const Eigen::Isometry3d& T_world_cam, const BackprojectOptions& options, Cloud& out) {
+  const bool by_id = segment.mask.empty();
+  if (by_id && segment.id_image.empty()) return;
+  const int stride = std::max(1, options.stride);
+  const cv::Rect r = segment.bbox & cv::Rect(0, 0, depth_m.cols, depth_m.rows);
+  if (r.empty()) return;
+  const Eigen::Matrix3f R = T_world_cam.linear().cast<float>();
+  const Eigen::Vector3f t = T_world_cam.translation().cast<float>();
+  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+  const int v0 = (r.y + stride - 1) / stride * stride, u0 = (r.x + stride - 1) / stride * stride;
+  const auto id = static_cast<std::uint16_t>(segment.id);
+  for (int v = v0; v < r.y + r.height; v += stride) {
+    const float* drow = depth_m.ptr<float>(v);
+    const std::uint8_t* mrow = by_id ? nullptr : segment.mask.ptr<std::uint8_t>(v);
+    const std::uint16_t* irow = by_id ? segment.id_image.ptr<std::uint16_t>(v) : nullptr;
+    const float ry = (static_cast<float>(v) - cy) * inv_fy;
+    for (int u = u0; u < r.x + r.width; u += stride) {
+      if (by_id ? irow[u] != id : !mrow[u]) continue;
+      const float z = drow[u];
+      if (!(z >= options.min_depth_m && z <= options.max_depth_m)) continue;
+      out.push_back(R * Eigen::Vector3f((static_cast<float>(u) - cx) * inv_fx * z, ry * z, z) + t);
+    }
+  }
+}
+
 AxisBox bounds(const Cloud& cloud) {
   AxisBox b;
   for (const auto& p : cloud) b.extend(p);
   return b;
 }
 
+namespace {
+
+std::uint64_t mix(std::uint64_t x) {   // splitmix64 finaliser
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
 VoxelGrid::VoxelGrid(float voxel_m) : voxel_(voxel_m) {
   if (!(voxel_m > 0)) throw std::invalid_argument("VoxelGrid: voxel size must be positive");
+}
+
+void VoxelGrid::reset(float voxel_m) {
+  if (!(voxel_m > 0)) throw std::invalid_argument("VoxelGrid: voxel size must be positive");
+  voxel_ = voxel_m;
+  cells_.clear();
+  std::fill(slot_keys_.begin(), slot_keys_.end(), kEmpty);
+  box_ = AxisBox{};
 }
 
 std::uint64_t VoxelGrid::pack(std::int64_t i, std::int64_t j, std::int64_t k) {
@@ -59,8 +107,41 @@ std::uint64_t VoxelGrid::key_of(const Eigen::Vector3f& p) const {
               static_cast<std::int64_t>(std::floor(p.z() / voxel_)));
 }
 
+std::int32_t VoxelGrid::find(std::uint64_t key) const {
+  if (slot_keys_.empty()) return -1;
+  const size_t mask = slot_keys_.size() - 1;
+  for (size_t s = mix(key) & mask;; s = (s + 1) & mask) {
+    if (slot_keys_[s] == key) return slot_cells_[s];
+    if (slot_keys_[s] == kEmpty) return -1;
+  }
+}
+
+void VoxelGrid::rehash(size_t capacity) {
+  slot_keys_.assign(capacity, kEmpty);
+  slot_cells_.assign(capacity, -1);
+  const size_t mask = capacity - 1;
+  for (size_t c = 0; c < cells_.size(); ++c) {
+    size_t s = mix(cells_[c].key) & mask;
+    while (slot_keys_[s] != kEmpty) s = (s + 1) & mask;
+    slot_keys_[s] = cells_[c].key;
+    slot_cells_[s] = static_cast<std::int32_t>(c);
+  }
+}
+
+VoxelGrid::Cell& VoxelGrid::find_or_insert(std::uint64_t key) {
+  if (2 * (cells_.size() + 1) > slot_keys_.size()) rehash(std::max<size_t>(64, 2 * slot_keys_.size()));
+  const size_t mask = slot_keys_.size() - 1;
+  size_t s = mix(key) & mask;
+  for (; slot_keys_[s] != kEmpty; s = (s + 1) & mask)
+    if (slot_keys_[s] == key) return cells_[static_cast<size_t>(slot_cells_[s])];
+  slot_keys_[s] = key;
+  slot_cells_[s] = static_cast<std::int32_t>(cells_.size());
+  cells_.push_back(Cell{key, Eigen::Vector3d::Zero(), 0});
+  return cells_.back();
+}
+
 void VoxelGrid::add(const Eigen::Vector3f& p, std::uint32_t weight) {
-  Cell& c = cells_[key_of(p)];
+  Cell& c = find_or_insert(key_of(p));
   c.sum += weight * p.cast<double>();
   c.count += weight;
   box_.extend(p);
@@ -71,8 +152,8 @@ void VoxelGrid::add(const Cloud& cloud) {
 }
 
 void VoxelGrid::merge(const VoxelGrid& other) {
-  for (const auto& [key, cell] : other.cells_) {
-    Cell& c = cells_[key];
+  for (const Cell& cell : other.cells_) {
+    Cell& c = find_or_insert(cell.key);
     c.sum += cell.sum;
     c.count += cell.count;
   }
@@ -85,25 +166,64 @@ void VoxelGrid::merge(const VoxelGrid& other) {
 Cloud VoxelGrid::centroids() const {
   Cloud out;
   out.reserve(cells_.size());
-  for (const auto& [key, cell] : cells_) out.push_back((cell.sum / cell.count).cast<float>());
+  for (const Cell& cell : cells_) out.push_back(cell.centroid());
   return out;
 }
 
 bool VoxelGrid::has_centroid_near(const Eigen::Vector3f& p, float radius_m) const {
-  const int reach = static_cast<int>(std::ceil(radius_m / voxel_));
+  // Points outside the padded bounding box cannot have a centroid near: no hashing at all.
+  if ((p.array() < box_.min.array() - radius_m).any() || (p.array() > box_.max.array() + radius_m).any()) return false;
   const float r2 = radius_m * radius_m;
+  const auto i0 = static_cast<std::int64_t>(std::floor(p.x() / voxel_));
+  const auto j0 = static_cast<std::int64_t>(std::floor(p.y() / voxel_));
+  const auto k0 = static_cast<std::int64_t>(std::floor(p.z() / voxel_));
+  const std::int32_t own = find(pack(i0, j0, k0));
+  if (own >= 0 && (cells_[static_cast<size_t>(own)].centroid() - p).squaredNorm() <= r2) return true;
+  const int reach = static_cast<int>(std::ceil(radius_m / voxel_));
+  for (int di = -reach; di <= reach; ++di)
+    for (int dj = -reach; dj <= reach; ++dj)
+      for (int dk = -reach; dk <= reach; ++dk) {
+        if (di == 0 && dj == 0 && dk == 0) continue;
+        const std::int32_t c = find(pack(i0 + di, j0 + dj, k0 + dk));
+        if (c >= 0 && (cells_[static_cast<size_t>(c)].centroid() - p).squaredNorm() <= r2) return true;
+      }
+  return false;
+}
+
+void VoxelGrid::centroids_near(const Eigen::Vector3f& p, float radius_m, Cloud& out) const {
+  const float r2 = radius_m * radius_m;
+  const int reach = static_cast<int>(std::ceil(radius_m / voxel_));
   const auto i0 = static_cast<std::int64_t>(std::floor(p.x() / voxel_));
   const auto j0 = static_cast<std::int64_t>(std::floor(p.y() / voxel_));
   const auto k0 = static_cast<std::int64_t>(std::floor(p.z() / voxel_));
   for (int di = -reach; di <= reach; ++di)
     for (int dj = -reach; dj <= reach; ++dj)
       for (int dk = -reach; dk <= reach; ++dk) {
-        const auto it = cells_.find(pack(i0 + di, j0 + dj, k0 + dk));
-        if (it == cells_.end()) continue;
-        const Eigen::Vector3f c = (it->second.sum / it->second.count).cast<float>();
-        if ((c - p).squaredNorm() <= r2) return true;
+        const std::int32_t c = find(pack(i0 + di, j0 + dj, k0 + dk));
+        if (c < 0) continue;
+        const Eigen::Vector3f q = cells_[static_cast<size_t>(c)].centroid();
+        if ((q - p).squaredNorm() <= r2) out.push_back(q);
       }
-  return false;
+}
+
+std::int32_t VoxelGrid::insert_key_of(const Eigen::Vector3f& p) {
+  const std::uint64_t key = key_of(p);
+  const size_t before = cells_.size();
+  find_or_insert(key);
+  return cells_.size() > before ? static_cast<std::int32_t>(before) : find(key);
+}
+
+void VoxelGrid::neighbour_cells(const Eigen::Vector3f& p, std::vector<std::int32_t>& out) const {
+  out.clear();
+  const auto i0 = static_cast<std::int64_t>(std::floor(p.x() / voxel_));
+  const auto j0 = static_cast<std::int64_t>(std::floor(p.y() / voxel_));
+  const auto k0 = static_cast<std::int64_t>(std::floor(p.z() / voxel_));
+  for (int di = -1; di <= 1; ++di)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int dk = -1; dk <= 1; ++dk) {
+        const std::int32_t c = find(pack(i0 + di, j0 + dj, k0 + dk));
+        if (c >= 0) out.push_back(c);
+      }
 }
 
 double VoxelGrid::near_fraction(const Cloud& points, float radius_m) const {
@@ -113,28 +233,98 @@ double VoxelGrid::near_fraction(const Cloud& points, float radius_m) const {
   return static_cast<double>(near) / static_cast<double>(points.size());
 }
 
-void VoxelGrid::retain_cells_of(const Cloud& keep) {
-  std::unordered_set<std::uint64_t> keys;
-  for (const auto& p : keep) keys.insert(key_of(p));
-  AxisBox box;
-  for (auto it = cells_.begin(); it != cells_.end();) {
-    if (keys.count(it->first)) {
-      box.extend((it->second.sum / it->second.count).cast<float>());
-      ++it;
-    } else {
-      it = cells_.erase(it);
-    }
+void VoxelGrid::reserve(size_t cells) {
+  size_t capacity = 64;
+  while (capacity < 2 * cells) capacity *= 2;
+  if (capacity > slot_keys_.size()) {
+    cells_.reserve(cells);
+    rehash(capacity);
   }
-  box_ = box;
 }
 
 Cloud voxel_downsample(const Cloud& cloud, float voxel_m) {
   VoxelGrid grid(voxel_m);
-  grid.add(cloud);
-  return grid.centroids();
+  Cloud out;
+  voxel_downsample(cloud, voxel_m, grid, out);
+  return out;
 }
 
-Cloud remove_statistical_outliers(const Cloud& cloud, int k, double std_mul) {
+void voxel_downsample(const Cloud& cloud, float voxel_m, VoxelGrid& grid, Cloud& out) {
+  grid.reset(voxel_m);
+  grid.reserve(cloud.size() / 2);
+  grid.add(cloud);
+  out.clear();
+  out.reserve(grid.size());
+  for (const auto& cell : grid.cells_) out.push_back(cell.centroid());
+}
+
+namespace {
+
+// Keeps the points whose mean neighbour distance is within mean + std_mul * stddev (PCL's rule),
+// and never one within twice the mean: edges and corners of a voxelised surface reach about 1.5x
+// the mean, and eating them would shrink the envelopes.
+Cloud keep_by_statistic(const Cloud& cloud, const std::vector<double>& mean_dist, double std_mul) {
+  double sum = 0.0, sq = 0.0;
+  for (double d : mean_dist) sum += d, sq += d * d;
+  const double n = static_cast<double>(mean_dist.size());
+  const double mean = sum / n;
+  const double stddev = std::sqrt(std::max(0.0, (sq - sum * sum / n) / std::max(1.0, n - 1.0)));
+  const double limit = std::max(mean + std_mul * stddev, 2.0 * mean);
+  Cloud out;
+  out.reserve(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (mean_dist[i] <= limit) out.push_back(cloud[i]);
+  return out;
+}
+
+}  // namespace
+
+Cloud remove_statistical_outliers(const Cloud& cloud, int k, double std_mul, float search_radius_m) {
+  OutlierWorkspace ws;
+  return remove_statistical_outliers(cloud, k, std_mul, search_radius_m, ws);
+}
+
+Cloud remove_statistical_outliers(const Cloud& cloud, int k, double std_mul, float search_radius_m, OutlierWorkspace& ws) {
+  if (static_cast<int>(cloud.size()) <= k || k <= 0) return cloud;
+  // Points bucketed by cell of size radius (a VoxelGrid of points would merge them): counting sort
+  // by cell, then the 27 cells around a point hold every neighbour within the radius.
+  ws.cells.reset(search_radius_m);
+  ws.cells.reserve(cloud.size());
+  ws.cell_of.resize(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) ws.cell_of[i] = ws.cells.insert_key_of(cloud[i]);
+  ws.start.assign(ws.cells.size() + 1, 0);
+  ws.order.resize(cloud.size());
+  for (std::int32_t c : ws.cell_of) ++ws.start[static_cast<size_t>(c) + 1];
+  for (size_t c = 0; c < ws.cells.size(); ++c) ws.start[c + 1] += ws.start[c];
+  ws.fill.assign(ws.start.begin(), ws.start.end() - 1);
+  for (size_t i = 0; i < cloud.size(); ++i) ws.order[ws.fill[static_cast<size_t>(ws.cell_of[i])]++] = static_cast<std::uint32_t>(i);
+
+  const float r2 = search_radius_m * search_radius_m;
+  ws.mean_dist.resize(cloud.size());
+  float best[64];
+  const int kk = std::min(k, 64);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    // The k smallest squared distances; unseen neighbours are at least the radius away.
+    std::fill(best, best + kk, r2);
+    int worst = 0;
+    ws.cells.neighbour_cells(cloud[i], ws.neighbours);
+    for (std::int32_t c : ws.neighbours)
+      for (std::uint32_t e = ws.start[static_cast<size_t>(c)]; e < ws.start[static_cast<size_t>(c) + 1]; ++e) {
+        const std::uint32_t j = ws.order[e];
+        if (j == i) continue;
+        const float d2 = (cloud[j] - cloud[i]).squaredNorm();
+        if (d2 >= best[worst]) continue;
+        best[worst] = d2;
+        worst = static_cast<int>(std::max_element(best, best + kk) - best);
+      }
+    double sum = 0.0;
+    for (int q = 0; q < kk; ++q) sum += std::sqrt(static_cast<double>(best[q]));
+    ws.mean_dist[i] = sum / kk;
+  }
+  return keep_by_statistic(cloud, ws.mean_dist, std_mul);
+}
+
+Cloud remove_statistical_outliers_pcl(const Cloud& cloud, int k, double std_mul) {
   if (static_cast<int>(cloud.size()) <= k) return cloud;
   pcl::PointCloud<pcl::PointXYZ>::Ptr in(new pcl::PointCloud<pcl::PointXYZ>);
   in->resize(cloud.size());

@@ -6,9 +6,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <set>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "core/io.h"
 
@@ -23,31 +23,55 @@ void finish_bbox(Segment& s) {
 
 }  // namespace
 
+cv::Mat Segment::materialized_mask() const {
+  if (!mask.empty() || id_image.empty()) return mask;
+  return id_image == id;
+}
+
 FrameSegments InstanceSegmenter::segment(const RgbdFrame& frame) const {
   if (frame.seg.empty() || frame.seg.type() != CV_16UC1)
     throw std::runtime_error("frame " + std::to_string(frame.index) +
                              ": no 16-bit instance segmentation image for InstanceSegmenter");
-  FrameSegments out;
-  std::unordered_map<int, size_t> slot;   // instance id -> index in out.segments
+  // One pass for pixel counts and bounding boxes. Ids come in runs along a row, so the last id's
+  // slot is cached and the short list of ids is searched only when the id changes.
+  struct Box {
+    int count = 0, u0 = 1 << 30, v0 = 1 << 30, u1 = -1, v1 = -1;
+  };
+  std::vector<int> ids;
+  std::vector<Box> boxes;
+  int last_id = -1;
+  size_t last_slot = 0;
   for (int v = 0; v < frame.seg.rows; ++v) {
     const auto* row = frame.seg.ptr<std::uint16_t>(v);
     for (int u = 0; u < frame.seg.cols; ++u) {
       const int id = row[u];
       if (id == 0 || id == kRobotId) continue;
-      auto it = slot.find(id);
-      if (it == slot.end()) {
-        Segment s;
-        s.id = id;
-        s.mask = cv::Mat::zeros(frame.seg.size(), CV_8UC1);
-        it = slot.emplace(id, out.segments.size()).first;
-        out.segments.push_back(std::move(s));
+      if (id != last_id) {
+        last_slot = static_cast<size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+        if (last_slot == ids.size()) {
+          ids.push_back(id);
+          boxes.emplace_back();
+        }
+        last_id = id;
       }
-      Segment& s = out.segments[it->second];
-      s.mask.ptr<std::uint8_t>(v)[u] = 255;
-      ++s.pixel_count;
+      Box& b = boxes[last_slot];
+      ++b.count;
+      b.u0 = std::min(b.u0, u);
+      b.u1 = std::max(b.u1, u);
+      b.v0 = std::min(b.v0, v);
+      b.v1 = std::max(b.v1, v);
     }
   }
-  for (auto& s : out.segments) finish_bbox(s);
+  FrameSegments out;
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    Segment s;
+    s.id = ids[i];
+    s.id_image = frame.seg;
+    s.pixel_count = boxes[i].count;
+    s.bbox = cv::Rect(boxes[i].u0, boxes[i].v0, boxes[i].u1 - boxes[i].u0 + 1, boxes[i].v1 - boxes[i].v0 + 1);
+    out.segments.push_back(std::move(s));
+  }
+  std::sort(out.segments.begin(), out.segments.end(), [](const Segment& a, const Segment& b) { return a.id < b.id; });
   return out;
 }
 

@@ -11,11 +11,17 @@
 
 namespace semsafe::perception {
 
+// The pixels of one segment: either an explicit mask, or (cheaper, no per-segment image) the
+// pixels of an instance-id image equal to id.
 struct Segment {
   int id = 0;                 // instance id (seg image) or mask index k (mask files)
-  cv::Mat mask;               // CV_8UC1, frame-sized, non-zero = in the segment
-  cv::Rect bbox;              // tight bounding box of the non-zero pixels
+  cv::Mat mask;               // CV_8UC1, frame-sized, non-zero = in the segment; or empty, then:
+  cv::Mat id_image;           // CV_16UC1 instance ids; the segment is id_image == id
+  cv::Rect bbox;              // tight bounding box of the segment's pixels
   int pixel_count = 0;
+
+  // The explicit mask (built from id_image when needed).
+  cv::Mat materialized_mask() const;
 };
 
 struct FrameSegments {
@@ -31,6 +37,7 @@ class Segmenter {
 };
 
 // Segments from frame.seg (CV_16U instance ids): 0 = background, 65535 = robot, both ignored.
+// The segments refer to frame.seg (no mask images), so it must outlive them.
 class InstanceSegmenter : public Segmenter {
  public:
   static constexpr int kRobotId = 65535;

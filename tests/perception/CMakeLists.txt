@@ -7,5 +7,6 @@ semsafe_gtest(perception_tests
     superquadric_fit_test.cpp
     part_split_test.cpp
     point_cloud_test.cpp
+    object_map_test.cpp
   DEPS semsafe_perception
   TIMEOUT 60)

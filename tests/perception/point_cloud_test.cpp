@@ -96,9 +96,36 @@ TEST(OutlierRemoval, DropsAnIsolatedPointAndKeepsTheSurface) {
   for (int i = 0; i < 30; ++i)
     for (int j = 0; j < 30; ++j) pts.emplace_back(0.01f * i, 0.01f * j, 0.0f);
   pts.emplace_back(0.15f, 0.15f, 0.5f);
-  const Cloud kept = remove_statistical_outliers(pts, 8, 2.5);
+  const Cloud kept = remove_statistical_outliers(pts, 8, 2.5, 0.03f);
   EXPECT_EQ(kept.size(), 900u);
   for (const auto& p : kept) EXPECT_EQ(p.z(), 0.0f);
+}
+
+}  // namespace
+}  // namespace semsafe::perception
+
+namespace semsafe::perception {
+namespace {
+
+TEST(OutlierRemoval, GridSearchAgreesWithPclOnANoisyVoxelisedSurface) {
+  std::mt19937_64 rng(3);
+  testing::Points surface = testing::sample_box({0.2, 0.15, 0.05}, testing::make_pose({0.4, 0.0, 0.05}), 0.004, false);
+  testing::add_noise(surface, 0.002, rng);
+  Cloud cloud;
+  for (const auto& p : surface) cloud.push_back(p.cast<float>());
+  cloud = voxel_downsample(cloud, 0.01f);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  for (int i = 0; i < 30; ++i) cloud.emplace_back(0.4f + u(rng), u(rng), 0.3f + u(rng));   // flying points
+  const Cloud ours = remove_statistical_outliers(cloud, 8, 2.5, 0.03f);
+  const Cloud pcl = remove_statistical_outliers_pcl(cloud, 8, 2.5);
+  VoxelGrid ours_grid(0.001f), pcl_grid(0.001f);
+  ours_grid.add(ours);
+  pcl_grid.add(pcl);
+  // Same points kept, up to 1% of the cloud; and no flying point survives either filter.
+  const double ours_in_pcl = ours_grid.size() ? pcl_grid.near_fraction(ours, 1e-6f) : 0.0;
+  EXPECT_GT(ours_in_pcl, 0.99);
+  EXPECT_NEAR(static_cast<double>(ours.size()), static_cast<double>(pcl.size()), 0.01 * cloud.size());
+  for (const auto& p : ours) EXPECT_LT(p.z(), 0.13f);
 }
 
 }  // namespace

@@ -122,15 +122,17 @@ inline RgbdFrame render_boxes(const std::vector<SyntheticBox>& boxes, const Came
   f.T_world_cam = T_world_cam;
   f.depth_m = cv::Mat::zeros(k.height, k.width, CV_32FC1);
   f.seg = cv::Mat::zeros(k.height, k.width, CV_16UC1);
+  std::vector<Eigen::Isometry3d> box_from_cam;
+  for (const auto& b : boxes) box_from_cam.push_back(b.pose.inverse() * T_world_cam);
   for (int v = 0; v < k.height; ++v)
     for (int u = 0; u < k.width; ++u) {
       const Eigen::Vector3d ray_cam((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
       double best = 1e9;
       int best_id = 0;
-      for (const auto& b : boxes) {
-        const Eigen::Isometry3d T_box_cam = b.pose.inverse() * T_world_cam;
-        const Eigen::Vector3d o = T_box_cam.translation();
-        const Eigen::Vector3d d = T_box_cam.linear() * ray_cam;   // z-scaled ray: t is camera depth
+      for (size_t bi = 0; bi < boxes.size(); ++bi) {
+        const auto& b = boxes[bi];
+        const Eigen::Vector3d o = box_from_cam[bi].translation();
+        const Eigen::Vector3d d = box_from_cam[bi].linear() * ray_cam;   // z-scaled ray: t is camera depth
         double t0 = 0.0, t1 = 1e9;
         bool hit = true;
         for (int a = 0; a < 3 && hit; ++a) {
