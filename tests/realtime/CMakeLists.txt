@@ -20,3 +20,11 @@ if(TARGET semsafe_franka)
     DEPS semsafe_franka
     TIMEOUT 60)
 endif()
+
+# The filter's closed-loop invariance at 45 Hz behind the layer (needs the filter and its test scene).
+if(TARGET semsafe_filter)
+  semsafe_gtest(realtime_filter_tests
+    SOURCES invariance_behind_layer_test.cpp
+    DEPS semsafe_realtime semsafe_filter
+    TIMEOUT 120)
+endif()
