@@ -244,7 +244,9 @@ std::string run_table1(const LlmConfig& config, const std::string& cases_path, c
     md << "**Backend: " << rows[0].second.synthesizer << "** / " << rows[1].second.synthesizer
        << " (OpenAI-compatible server at `" << config.openai.base_url << "`, cache mode "
        << to_string(config.cache.mode) << ").\n\n";
-  md << "Dataset: `" << cases_path << "`: " << cases.pairs.size() << " pair rows (" << negatives
+  const std::string root = data_dir() + "/";
+  const std::string shown = cases_path.rfind(root, 0) == 0 ? cases_path.substr(root.size()) : cases_path;
+  md << "Dataset: `" << shown << "`: " << cases.pairs.size() << " pair rows (" << negatives
      << " negatives), " << triples << " unsafe (held, object, relation) triples, " << cases.poses.size()
      << " pose rows.\n\n";
   md << "| Prompting strategy | Precision (%) | Recall (%) | Caution acc. (%) | Pose acc. (%) | Fallbacks | "

@@ -52,6 +52,7 @@ FakeOpenAiServer::FakeOpenAiServer(Responder responder, int worker_threads)
   });
   // httplib listens with a backlog of 5: a burst of connections beyond that waits for a SYN
   // retransmission (1 s), which would hide the client's concurrency. Keep the socket to widen it.
+  server_->set_tcp_nodelay(true);   // otherwise Nagle + delayed ACK add ~40 ms per response
   int listen_fd = -1;
   server_->set_socket_options([&listen_fd](int fd) {
     httplib::default_socket_options(fd);

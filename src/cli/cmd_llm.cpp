@@ -1,0 +1,132 @@
+// `semsafe synth`, `semsafe eval-synth` and `semsafe bench table1`: semantic constraint synthesis
+// (section IV-B) with the offline reasoner (default) or an OpenAI-compatible model.
+#include <cstdio>
+#include <memory>
+
+#include "cli/commands.h"
+#include "core/io.h"
+#include "llm/synth/evaluation.h"
+
+namespace semsafe::cli {
+namespace {
+
+struct LlmFlags {
+  std::string config, backend, strategy, cache_mode, cache_dir;
+  int votes = 0;   // 0 = keep the configured value
+};
+
+void add_llm_flags(CLI::App* cmd, LlmFlags& f, bool with_strategy) {
+  cmd->add_option("--config", f.config, "LLM configuration JSON (backend, openai, cache, votes, ...)");
+  cmd->add_option("--backend", f.backend, "offline (default, no network) or openai")
+      ->check(CLI::IsMember({"offline", "openai"}));
+  if (with_strategy)
+    cmd->add_option("--strategy", f.strategy, "single or multi (default multi)")->check(CLI::IsMember({"single", "multi"}));
+  cmd->add_option("--votes", f.votes, "Samples per question, decided by majority (default 5)")->check(CLI::Range(1, 101));
+  cmd->add_option("--cache-mode", f.cache_mode, "Response cache: off, record or replay")
+      ->check(CLI::IsMember({"off", "record", "replay"}));
+  cmd->add_option("--cache-dir", f.cache_dir, "Response cache directory");
+}
+
+llm::LlmConfig resolve(const LlmFlags& f) {
+  llm::LlmConfig c = f.config.empty() ? llm::LlmConfig{} : llm::load_llm_config(f.config);
+  llm::LlmOverrides o;
+  if (!f.backend.empty()) o.backend = f.backend;
+  if (!f.strategy.empty()) o.strategy = f.strategy;
+  if (!f.cache_mode.empty()) o.cache_mode = f.cache_mode;
+  if (!f.cache_dir.empty()) o.cache_dir = f.cache_dir;
+  if (f.votes > 0) o.votes = f.votes;
+  return llm::apply(c, o);
+}
+
+std::string default_cases() { return llm::data_dir() + "/llm/data/constraints.jsonl"; }
+
+void print_report(const llm::EvalReport& r) {
+  std::printf("eval-synth: %s\n", r.synthesizer.c_str());
+  std::printf("  precision         %.3f  (%ld of %ld predicted unsafe triples are true)\n", r.precision,
+              r.true_positives, r.true_positives + r.false_positives);
+  std::printf("  recall            %.3f  (%ld of %ld true unsafe triples found)\n", r.recall, r.true_positives,
+              r.true_positives + r.false_negatives);
+  std::printf("  caution_accuracy  %.3f  (%ld of %ld pair rows)\n", r.caution_accuracy, r.caution_correct, r.pair_rows);
+  std::printf("  pose_accuracy     %.3f  (%ld of %ld pose rows)\n", r.pose_accuracy, r.pose_correct, r.pose_rows);
+  std::printf("  fallbacks         %ld\n", r.fallbacks);
+  if (!r.warnings.empty()) std::printf("  warnings          %zu (see the JSON output)\n", r.warnings.size());
+}
+
+void register_synth(CLI::App& app) {
+  struct Options {
+    LlmFlags llm;
+    std::string held, description, out;
+    std::vector<std::string> objects;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("synth", "Synthesise the semantic context S(o) for a held object in a scene");
+  cmd->add_option("--held", opt->held, "Held object, e.g. \"cup of water\" (\"none\" for empty-handed)")->required();
+  cmd->add_option("--objects", opt->objects, "Scene labels, comma-separated")->delimiter(',');
+  cmd->add_option("--scene-description", opt->description, "Free-text description of the scene");
+  cmd->add_option("--out", opt->out, "Also write the context JSON to this file");
+  add_llm_flags(cmd, opt->llm, true);
+  cmd->callback([opt] {
+    run_guarded("synth", [opt] {
+      const std::string json = llm::synth_context_json(resolve(opt->llm), {opt->held, opt->objects, opt->description});
+      if (!opt->out.empty()) core::write_file_atomic(opt->out, json);
+      std::fputs(json.c_str(), stdout);
+      return 0;
+    });
+  });
+}
+
+void register_eval(CLI::App& app) {
+  struct Options {
+    LlmFlags llm;
+    std::string cases = default_cases(), out;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("eval-synth", "Score constraint synthesis against a ground-truth JSONL file");
+  cmd->add_option("--cases", opt->cases, "Ground truth (default llm/data/constraints.jsonl)");
+  cmd->add_option("--out", opt->out, "Write DIR/eval_synth.json");
+  add_llm_flags(cmd, opt->llm, true);
+  cmd->callback([opt] {
+    run_guarded("eval-synth", [opt] {
+      const llm::EvalReport r = llm::run_eval_synth(resolve(opt->llm), opt->cases, opt->out);
+      print_report(r);
+      if (!opt->out.empty()) std::printf("  written           %s/eval_synth.json\n", opt->out.c_str());
+      return 0;
+    });
+  });
+}
+
+void register_table1(CLI::App& app) {
+  struct Options {
+    LlmFlags llm;
+    std::string cases = default_cases(), out = llm::data_dir() + "/results/table1.md";
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = bench_command(app).add_subcommand(
+      "table1", "Table I: single- vs multi-prompt precision/recall (offline backend unless a model is configured)");
+  cmd->add_option("--cases", opt->cases, "Ground truth (default llm/data/constraints.jsonl)");
+  cmd->add_option("--out", opt->out, "Markdown output (default results/table1.md)");
+  add_llm_flags(cmd, opt->llm, false);
+  cmd->callback([opt] {
+    run_guarded("bench table1", [opt] {
+      std::string command = "semsafe bench table1";
+      if (!opt->llm.config.empty()) command += " --config " + opt->llm.config;
+      if (!opt->llm.backend.empty()) command += " --backend " + opt->llm.backend;
+      if (opt->llm.votes > 0) command += " --votes " + std::to_string(opt->llm.votes);
+      if (!opt->llm.cache_mode.empty()) command += " --cache-mode " + opt->llm.cache_mode;
+      const std::string md = llm::run_table1(resolve(opt->llm), opt->cases, opt->out, command);
+      std::fputs(md.c_str(), stdout);
+      std::printf("\nwritten %s\n", opt->out.c_str());
+      return 0;
+    });
+  });
+}
+
+}  // namespace
+
+void register_llm_commands(CLI::App& app) {
+  register_synth(app);
+  register_eval(app);
+  register_table1(app);
+}
+
+}  // namespace semsafe::cli
