@@ -298,6 +298,19 @@ TEST(RealtimeLayer, BadElapsedTimeCountsAsOneSample) {
   EXPECT_DOUBLE_EQ(layer.now_s(), 2 * kSamplePeriodS);
 }
 
+TEST(FilterRunner, DoesNotEvaluateBeforeTheLayerHasAState) {
+  RealtimeLayer layer(RealtimeConfig{});
+  int calls = 0;
+  FilterRunner runner(layer, [&](const JointState&) {
+    ++calls;
+    return Joints{};
+  });
+  EXPECT_FALSE(runner.poll());
+  layer.tick(fr3::kReady, {}, 0.0);
+  EXPECT_TRUE(runner.poll());
+  EXPECT_EQ(calls, 1);
+}
+
 TEST(RealtimeLayer, LatestStateCarriesTheLayerClock) {
   RealtimeLayer layer(RealtimeConfig{});
   const Joints dq = constant(0.01);

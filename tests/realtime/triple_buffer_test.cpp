@@ -51,6 +51,7 @@ TEST(TripleBuffer, ThreadedReaderSeesOnlyWholeValuesInNonDecreasingOrder) {
       for (auto x : w.words) torn = torn || x != w.words[0];
       backwards = backwards || w.words[0] < last;
       if (w.words[0] != last) ++distinct;
+      else std::this_thread::yield();  // the two threads may share one core
       last = w.words[0];
     }
   });

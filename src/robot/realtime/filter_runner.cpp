@@ -29,6 +29,7 @@ void FilterRunner::evaluate(const JointState& state) {
 }
 
 bool FilterRunner::poll() {
+  if (!layer_.has_state()) return false;  // no measured state yet: nothing to certify
   const JointState s = layer_.latest_state();
   // Half a sample of tolerance so that a rate dividing 1 kHz lands on its ticks despite rounding.
   if (s.time_s + 0.5e-3 < next_due_s_) return false;

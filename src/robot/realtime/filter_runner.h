@@ -37,7 +37,8 @@ class FilterRunner {
   void stop();
 
   // Synchronous use (simulation, tests; never together with start()): evaluates once for the
-  // layer's newest state if a filter period is due. True if it evaluated.
+  // layer's newest state if a filter period is due (never before the layer's first tick). True if
+  // it evaluated.
   bool poll();
 
   std::uint64_t evaluations() const { return evaluations_.load(std::memory_order_acquire); }

@@ -133,6 +133,7 @@ const Joints& RealtimeLayer::tick(const Joints& q, const Joints& dq, double elap
   if (state_ok) s.dq = dq;
   s.time_s = now_;
   state_.write(s);
+  has_state_.store(true, std::memory_order_release);
 
   if (!stopped()) {
     rearm_requested_.store(false, std::memory_order_relaxed);  // a rearm only leaves a stop

@@ -65,6 +65,8 @@ class RealtimeLayer {
   void publish_fault(StopCause cause, double stamp_s, const char* message);
   // The newest measured state, time_s on the layer clock. One reader thread.
   JointState latest_state() { return state_.read(); }
+  // False until the first tick() has published a measured state.
+  bool has_state() const { return has_state_.load(std::memory_order_acquire); }
 
   // --- Any thread. ---
   void request_stop() { stop_requested_.store(true, std::memory_order_release); }
@@ -124,6 +126,7 @@ class RealtimeLayer {
   std::atomic<StopCause> stop_cause_{StopCause::kNone};
   std::atomic<bool> at_rest_after_stop_{false};
   std::atomic<double> clock_s_{0.0};
+  std::atomic<bool> has_state_{false};
 };
 
 }  // namespace semsafe::robot::realtime
