@@ -185,7 +185,7 @@ void SafetyFilter::correct_for_sampling(const Vector7d& q, FilterResult& out) {
   rhs_offset_.head(n).setZero();
   for (int it = 0; it < settings_.sampling_corrections; ++it) {
     kin_next_.update(q + out.u_cert * dt);
-    spheres_next_.update_centers(kin_next_);
+    spheres_next_.update(kin_next_);
     bool tightened = false;
     for (int i = 0; i < n; ++i) {
       const RowInfo& info = rows_.info(i);

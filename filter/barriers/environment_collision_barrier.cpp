@@ -1,5 +1,6 @@
 #include "filter/barriers/environment_collision_barrier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -21,19 +22,26 @@ EnvironmentCollisionBarrier::EnvironmentCollisionBarrier(std::vector<CollisionOb
         throw std::invalid_argument("environment object " + obj.name + ": part " + std::to_string(p) + " is not a valid superquadric");
       }
       std::map<double, int> grown_for_radius;
-      for (int i = 0; i < spheres.size(); ++i) {
-        auto it = grown_for_radius.find(spheres.radius(i));
-        if (it == grown_for_radius.end()) {
-          const geometry::Superquadric g = inflate_for_clearance(obj.parts[p], spheres.radius(i));
-          grown_.push_back({g, g.scale.norm()});
-          it = grown_for_radius.emplace(spheres.radius(i), static_cast<int>(grown_.size()) - 1).first;
-        }
-        const int body = spheres.body(i);
+      for (int k = 0; k < spheres.num_bodies(); ++k) {
+        const int body = spheres.body_id(k);
         const std::string body_name = body == kHeldBody ? "held" : fr3::body_name(body);
         const int group = find_or_add_group(body_name + "_" + obj.name);
-        std::string name = log_name(spheres.label(i) + "_" + obj.name);
-        if (n_parts > 1) name += "_p" + std::to_string(p);
-        pairs_.push_back({i, o, it->second, group, body != fr3::kLink0, std::move(name)});
+        Block block{k, obj.parts[p].center, 0.0, static_cast<int>(pairs_.size()), 0};
+        for (int i : spheres.body_spheres(k)) {
+          auto it = grown_for_radius.find(spheres.radius(i));
+          if (it == grown_for_radius.end()) {
+            const geometry::Superquadric g = inflate_for_clearance(obj.parts[p], spheres.radius(i));
+            grown_.push_back({g, g.scale.norm()});
+            it = grown_for_radius.emplace(spheres.radius(i), static_cast<int>(grown_.size()) - 1).first;
+          }
+          block.reach = std::max(block.reach, grown_[it->second].bound_radius);
+          std::string name = log_name(spheres.label(i) + "_" + obj.name);
+          if (n_parts > 1) name += "_p" + std::to_string(p);
+          pairs_.push_back({i, o, it->second, group, std::move(name)});
+        }
+        block.end = static_cast<int>(pairs_.size());
+        block.reach += spheres.body_radius(k) + activation_;
+        if (body != fr3::kLink0) blocks_.push_back(block);   // the base never moves: no rows
       }
     }
   }
@@ -51,15 +59,17 @@ bool EnvironmentCollisionBarrier::near(const Pair& p, const Eigen::Vector3d& c) 
 int EnvironmentCollisionBarrier::append_rows(BarrierStep& step) const {
   int kept = 0;
   Eigen::Vector3d grad;
-  for (int tag = 0; tag < static_cast<int>(pairs_.size()); ++tag) {
-    const Pair& p = pairs_[tag];
-    if (!p.movable) continue;
-    const Eigen::Vector3d& c = step.spheres.center(p.sphere);
-    if (!near(p, c)) continue;
-    const double h = grown_[p.grown].sq.inside_outside(c, grad) - 1.0;
-    record(step.group_h, p.group, h);
-    const RowVector7d a = grad.transpose() * step.spheres.jacobian(p.sphere);
-    kept += step.rows.append(a, -objects_[p.object].alpha(h), row_info(&p.name, p.group, h, tag));
+  for (const Block& block : blocks_) {
+    if ((step.spheres.body_center(block.body) - block.part_center).squaredNorm() > block.reach * block.reach) continue;
+    for (int tag = block.begin; tag < block.end; ++tag) {
+      const Pair& p = pairs_[tag];
+      const Eigen::Vector3d& c = step.spheres.center(p.sphere);
+      if (!near(p, c)) continue;
+      const double h = grown_[p.grown].sq.inside_outside(c, grad) - 1.0;
+      record(step.group_h, p.group, h);
+      const RowVector7d a = grad.transpose() * step.spheres.jacobian(p.sphere);
+      kept += step.rows.append(a, -objects_[p.object].alpha(h), row_info(&p.name, p.group, h, tag));
+    }
   }
   return kept;
 }

@@ -1,8 +1,8 @@
 // Environment-collision CBFs: every robot (and held-object) sphere against every part of every
 // object, h = g_r(c) - 1 where g_r is the part's superquadric grown by the sphere radius r
 // (inflate_for_clearance, precomputed per distinct radius). Far pairs are pruned before g is
-// evaluated: first by bounding-sphere distance, then by the part's oriented bounding box, each
-// grown by the activation distance. link0 spheres never move and give no rows (their h is still
+// evaluated: whole bodies by their bounding balls, then sphere by sphere by bounding-sphere
+// distance and by the part's oriented bounding box, each grown by the activation distance. link0 spheres never move and give no rows (their h is still
 // monitored by evaluate()). Rows: h_env_<sphere>_<object>[_p<part>]; groups h_env_<body>_<object>.
 #pragma once
 
@@ -38,8 +38,10 @@ class EnvironmentCollisionBarrier : public Barrier {
     geometry::Superquadric sq;
     double bound_radius;               // radius of the ball around sq.center that holds the box
   };
-  struct Pair { int sphere, object, grown, group; bool movable; std::string name; };
+  struct Pair { int sphere, object, grown, group; std::string name; };
+  struct Block { int body; Eigen::Vector3d part_center; double reach; int begin, end; };  // one body vs one part
   bool near(const Pair& p, const Eigen::Vector3d& c) const;
+  std::vector<Block> blocks_;
 
   std::vector<CollisionObjectSpec> objects_;
   std::vector<Grown> grown_;

@@ -9,21 +9,37 @@ SelfCollisionBarrier::SelfCollisionBarrier(const RobotSpheres& spheres, ClassK a
     : alpha_(alpha), activation_(activation_distance_m) {
   if (!alpha_.valid()) throw std::invalid_argument("self-collision barrier: invalid class-K function");
   if (!(activation_ >= 0.0)) throw std::invalid_argument("self-collision barrier: activation distance must be >= 0");
-  const int n = spheres.num_robot_spheres();
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const int bi = spheres.body(i), bj = spheres.body(j);
-      if (fr3::self_collision_excluded(bi, bj)) continue;
-      const int group = find_or_add_group(std::string(fr3::body_name(bi)) + "_" + fr3::body_name(bj));
-      pairs_.push_back({i, j, group, spheres.radius(i) + spheres.radius(j),
-                        log_name(spheres.label(i) + "_" + spheres.label(j))});
+  // Pairs are stored body pair by body pair, so that a whole block can be skipped at once.
+  for (int ka = 0; ka < spheres.num_bodies(); ++ka) {
+    for (int kb = ka + 1; kb < spheres.num_bodies(); ++kb) {
+      const int ba = spheres.body_id(ka), bb = spheres.body_id(kb);
+      if (ba == kHeldBody || bb == kHeldBody || fr3::self_collision_excluded(ba, bb)) continue;
+      const int group = add_group(std::string(fr3::body_name(ba)) + "_" + fr3::body_name(bb));
+      Block block{ka, kb, static_cast<int>(pairs_.size()), 0};
+      for (int i : spheres.body_spheres(ka)) {
+        for (int j : spheres.body_spheres(kb)) {
+          pairs_.push_back({i, j, group, spheres.radius(i) + spheres.radius(j), log_name(spheres.label(i) + "_" + spheres.label(j))});
+        }
+      }
+      block.end = static_cast<int>(pairs_.size());
+      blocks_.push_back(block);
     }
   }
 }
 
 int SelfCollisionBarrier::append_rows(BarrierStep& step) const {
   int kept = 0;
-  for (int tag = 0; tag < static_cast<int>(pairs_.size()); ++tag) {
+  for (const Block& block : blocks_) {
+    const double reach = step.spheres.body_radius(block.body_a) + step.spheres.body_radius(block.body_b) + activation_;
+    if ((step.spheres.body_center(block.body_a) - step.spheres.body_center(block.body_b)).squaredNorm() > reach * reach) continue;
+    kept += append_block(block, step);
+  }
+  return kept;
+}
+
+int SelfCollisionBarrier::append_block(const Block& block, BarrierStep& step) const {
+  int kept = 0;
+  for (int tag = block.begin; tag < block.end; ++tag) {
     const Pair& p = pairs_[tag];
     const Eigen::Vector3d d = step.spheres.center(p.a) - step.spheres.center(p.b);
     const double reach = p.radii + activation_;

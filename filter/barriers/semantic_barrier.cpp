@@ -25,22 +25,26 @@ SemanticBarrier::SemanticBarrier(std::vector<SemanticEnvelopeSpec> envelopes, co
       }
     }
   }
+  x_.assign(points_tcp_.size(), Eigen::Vector3d::Zero());
+  J_.assign(points_tcp_.size(), Jacobian3::Zero());
 }
 
 int SemanticBarrier::max_rows() const { return static_cast<int>(rows_.size()); }
 
 int SemanticBarrier::append_rows(BarrierStep& step) const {
   int kept = 0;
-  Jacobian3 J;
+  if (rows_.empty()) return 0;
+  for (int p = 0; p < num_points(); ++p) {
+    x_[p] = step.kin.point(kFrameTcp, points_tcp_[p]);
+    step.kin.point_jacobian(kFrameTcp, x_[p], J_[p]);
+  }
   Eigen::Vector3d grad;
   for (int tag = 0; tag < static_cast<int>(rows_.size()); ++tag) {
     const Row& r = rows_[tag];
-    const Eigen::Vector3d x = step.kin.point(kFrameTcp, points_tcp_[r.point]);
     const geometry::Superquadric& sq = envelopes_[r.envelope].members[r.member];
-    const double h = sq.inside_outside(x, grad) - 1.0;
+    const double h = sq.inside_outside(x_[r.point], grad) - 1.0;
     record(step.group_h, r.group, h);
-    step.kin.point_jacobian(kFrameTcp, x, J);
-    const RowVector7d a = grad.transpose() * J;
+    const RowVector7d a = grad.transpose() * J_[r.point];
     kept += step.rows.append(a, -envelopes_[r.envelope].alpha(h), row_info(&r.name, r.group, h, tag));
   }
   return kept;

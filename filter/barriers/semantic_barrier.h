@@ -36,6 +36,9 @@ class SemanticBarrier : public Barrier {
   std::vector<SemanticEnvelopeSpec> envelopes_;
   std::vector<Eigen::Vector3d> points_tcp_;   // [0] = the TCP itself
   std::vector<Row> rows_;
+  // Per-step positions and Jacobians of the points (shared by every member's row).
+  mutable std::vector<Eigen::Vector3d> x_;
+  mutable std::vector<Jacobian3, Eigen::aligned_allocator<Jacobian3>> J_;
 };
 
 }  // namespace semsafe::filter

@@ -71,6 +71,46 @@ double d_axial(const Superquadric& s, const LogTerms& L, double t3) {
 // Beta function B(x, y) = Gamma(x) Gamma(y) / Gamma(x + y).
 double beta(double x, double y) { return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y)); }
 
+// u^p, by repeated squaring when p is a small integer (the box-like envelopes use p = 8).
+double power(double u, double p) {
+  if (p == 1.0) return u;
+  if (p == 2.0) return u * u;
+  const int n = static_cast<int>(p);
+  if (static_cast<double>(n) == p && n > 0 && n <= 32) {
+    double result = 1.0, base = u;
+    for (int k = n; k > 0; k >>= 1) {
+      if (k & 1) result *= base;
+      base *= base;
+    }
+    return result;
+  }
+  return std::pow(u, p);
+}
+
+// Direct evaluation is exact and cheaper than the log-space one when every nonzero |t_i|/a_i lies
+// in [1e-12, 1e12]: then no power of exponent <= 20 overflows or underflows to zero.
+bool direct_range(const Eigen::Vector3d& u) {
+  for (int i = 0; i < 3; ++i) {
+    if (u[i] != 0.0 && !(u[i] >= 1e-12 && u[i] <= 1e12)) return false;
+  }
+  return true;
+}
+
+struct Direct {
+  double a1, a2, A, B, C, g;
+};
+
+Direct direct_terms(const Superquadric& s, const Eigen::Vector3d& u) {
+  Direct d;
+  d.a1 = power(u.x(), 2.0 / s.eps2);
+  d.a2 = power(u.y(), 2.0 / s.eps2);
+  d.A = d.a1 + d.a2;
+  d.B = s.eps2 == s.eps1 ? d.A : (d.A > 0.0 ? std::pow(d.A, s.eps2 / s.eps1) : 0.0);
+  d.C = power(u.z(), 2.0 / s.eps1);
+  d.g = d.B + d.C;
+  return d;
+}
+
 }  // namespace
 
 bool Superquadric::valid() const {
@@ -81,6 +121,8 @@ bool Superquadric::valid() const {
 double Superquadric::inside_outside(const Eigen::Vector3d& x) const {
   const Eigen::Vector3d t = rotation.transpose() * (x - center);
   if (!t.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3d u = t.cwiseAbs().cwiseQuotient(scale);
+  if (direct_range(u)) return direct_terms(*this, u).g;
   const LogTerms L = log_terms(*this, t);
   return L.lg == kNegInf ? 0.0 : capped_exp(L.lg);
 }
@@ -90,6 +132,19 @@ double Superquadric::inside_outside(const Eigen::Vector3d& x, Eigen::Vector3d& g
   if (!t.allFinite()) {
     grad.setConstant(std::numeric_limits<double>::quiet_NaN());
     return std::numeric_limits<double>::quiet_NaN();
+  }
+  const Eigen::Vector3d u = t.cwiseAbs().cwiseQuotient(scale);
+  if (direct_range(u)) {
+    // dB/dt_i = (2/e1) (B/A) (a_i/u_i) sign(t_i)/a_i and dC/dt3 = (2/e1) (C/u3) sign(t3)/az: the
+    // log-space formulas below with the powers formed directly; zero coordinates give 0.
+    const Direct d = direct_terms(*this, u);
+    const double k = 2.0 / eps1;
+    const double BA = d.A > 0.0 ? d.B / d.A : 0.0;
+    const Eigen::Vector3d grad_local(u.x() > 0.0 ? k * BA * (d.a1 / u.x()) * sign(t.x()) / scale.x() : 0.0,
+                                     u.y() > 0.0 ? k * BA * (d.a2 / u.y()) * sign(t.y()) / scale.y() : 0.0,
+                                     u.z() > 0.0 ? k * (d.C / u.z()) * sign(t.z()) / scale.z() : 0.0);
+    grad = rotation * grad_local;
+    return d.g;
   }
   const LogTerms L = log_terms(*this, t);
   const Eigen::Vector3d grad_local(d_planar(*this, L, L.l1, t.x(), scale.x()),

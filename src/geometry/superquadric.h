@@ -18,7 +18,8 @@ struct Superquadric {
   double eps2 = 1.0;
 
   // Inside-outside function g(x); finite for every finite x (no NaN at the centre, no overflow far
-  // away: evaluated in log space and capped at about 1e299). A non-finite x gives NaN, so that a
+  // away: evaluated directly while every |t_i|/a_i lies in [1e-12, 1e12], otherwise in log space
+  // and capped at about 1e299). A non-finite x gives NaN, so that a
   // corrupted input is never mistaken for a point inside or outside. Requires valid().
   double inside_outside(const Eigen::Vector3d& x) const;
   // g(x) and its gradient dg/dx in world coordinates; the gradient is finite everywhere (on the

@@ -105,6 +105,55 @@ TEST(Superquadric, FarAwayGivesLargeFiniteValueAndGradient) {
   }
 }
 
+TEST(Superquadric, ExtremeDistancesStayFiniteInLogSpace) {
+  Superquadric s;
+  s.scale = Eigen::Vector3d(0.001, 0.002, 0.001);
+  s.eps1 = 0.1;
+  s.eps2 = 0.3;
+  Eigen::Vector3d grad;
+  for (const Eigen::Vector3d& x : {Eigen::Vector3d(1e15, 0, 0), Eigen::Vector3d(1e200, -1e200, 1e200)}) {
+    EXPECT_TRUE(std::isfinite(s.inside_outside(x, grad)));
+    EXPECT_TRUE(grad.allFinite());
+    EXPECT_GT(grad.dot(x), 0.0);
+  }
+}
+
+// The value is evaluated directly for |t_i|/a_i in [1e-12, 1e12] and in log space outside; both
+// must describe the same function.
+TEST(Superquadric, DirectAndLogSpaceEvaluationAgreeAtTheirBoundary) {
+  Superquadric s;
+  s.scale = Eigen::Vector3d(1.0, 2.0, 0.5);
+  s.eps1 = 0.7;
+  s.eps2 = 1.3;
+  for (double edge : {1e12, 1e-12}) {
+    for (int axis = 0; axis < 3; ++axis) {
+      Eigen::Vector3d inner(0.3, 0.4, 0.2), outer(0.3, 0.4, 0.2);
+      inner[axis] = s.scale[axis] * edge * (edge > 1 ? 1 - 1e-12 : 1 + 1e-12);
+      outer[axis] = s.scale[axis] * edge * (edge > 1 ? 1 + 1e-12 : 1 - 1e-12);
+      Eigen::Vector3d gi, go;
+      const double a = s.inside_outside(inner, gi), b = s.inside_outside(outer, go);
+      EXPECT_NEAR(a / b, 1.0, 1e-9) << "edge " << edge << " axis " << axis;
+      EXPECT_LT((gi - go).norm(), 1e-9 * gi.norm() + 1e-300) << "edge " << edge << " axis " << axis;
+    }
+  }
+}
+
+TEST(Superquadric, GradientMatchesFiniteDifferencesNextToTheCoordinatePlanes) {
+  // One coordinate at 1e-13 of its scale (log-space path), the others ordinary.
+  Superquadric s;
+  s.scale = Eigen::Vector3d(0.2, 0.1, 0.3);
+  s.eps1 = 0.5;
+  s.eps2 = 0.8;
+  const Eigen::Vector3d x(0.15, 2e-14, 0.2);
+  Eigen::Vector3d grad;
+  s.inside_outside(x, grad);
+  for (int i : {0, 2}) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(i) * 1e-7;
+    EXPECT_NEAR(grad[i], (s.inside_outside(x + e) - s.inside_outside(x - e)) / 2e-7, 1e-5 * std::fabs(grad[i]));
+  }
+  EXPECT_LT(std::fabs(grad[1]), 1e-6);
+}
+
 TEST(Superquadric, NonFiniteInputGivesNanRatherThanInside) {
   Superquadric s;
   Eigen::Vector3d grad;
