@@ -8,5 +8,8 @@ semsafe_gtest(perception_tests
     part_split_test.cpp
     point_cloud_test.cpp
     object_map_test.cpp
+    dataset_reader_test.cpp
+    map_io_test.cpp
+    metrics_test.cpp
   DEPS semsafe_perception
   TIMEOUT 60)
