@@ -110,7 +110,7 @@ void apply_config_file(const std::string& path, EpisodeConfig& c) {
 
 nlohmann::json to_json(const EpisodeConfig& c) {
   return {{"scene", c.scene}, {"seed", c.seed}, {"held", c.held}, {"filter", to_string(c.filter)},
-          {"monitor", c.monitor}, {"steps", c.steps}, {"context_path", c.context_path},
+          {"monitor", c.monitor}, {"steps", c.steps}, {"operator", c.operator_kind}, {"context_path", c.context_path},
           {"robot", {{"backend", c.robot.backend}, {"control_rate_hz", c.robot.control_rate_hz},
                      {"physics_rate_hz", c.robot.physics_rate_hz}, {"initial_pose", c.robot.initial_pose}}},
           {"filter_settings", filter::to_json(c.filter_settings)},
@@ -155,8 +155,14 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   kin.update(q0);
   semantic.capture_desired_rotation(q0);
   geometric.capture_desired_rotation(q0);
-  ScriptedTeleoperator teleop(crossing_waypoints(scene, kin.origin(filter::kFrameTcp), config.seed), config.teleop,
-                              config.seed);
+  std::unique_ptr<Operator> teleop;
+  if (config.operator_kind == "teleop")
+    teleop = std::make_unique<ScriptedTeleoperator>(crossing_waypoints(scene, kin.origin(filter::kFrameTcp), config.seed),
+                                                    config.teleop, config.seed);
+  else if (config.operator_kind == "adversarial")
+    teleop = std::make_unique<AdversarialOperator>(scene, config.adversarial_speed_m_s, 1.0, config.seed);
+  else
+    throw robot::ConfigError("unknown operator '" + config.operator_kind + "' (teleop, adversarial)");
 
   core::make_directories(out_dir);
   EpisodeLog log(out_dir + "/steps.jsonl");
@@ -173,7 +179,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     const Vector7d q = to_vec(state.q);
     kin.update(q);
     const Eigen::Vector3d tcp = kin.origin(filter::kFrameTcp);
-    const Twist twist = teleop.command(tcp, dt);
+    const Twist twist = teleop->command(tcp, dt);
     filter::Vector6d xdot;
     xdot << twist.linear, twist.angular;
     const Vector7d u_cmd = ik.solve(q, xdot);
@@ -242,7 +248,8 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   s.json = {{"scene", scene.name}, {"seed", config.seed}, {"held", config.held},
             {"filter", to_string(config.filter)}, {"monitor", config.monitor},
             {"model", sim_model->identity()}, {"steps", config.steps}, {"control_period_s", dt},
-            {"waypoints", teleop.waypoints().size()}, {"waypoints_reached", teleop.waypoints_reached()},
+            {"operator", config.operator_kind},
+            {"waypoints", teleop->waypoints_total()}, {"waypoints_reached", teleop->waypoints_reached()},
             {"relaxed_steps", relaxed}, {"safe_stops", stops},
             {"min_h", {{"sem", json_min(s.min_h_sem)}, {"env", json_min(s.min_h_env)},
                        {"self", json_min(s.min_h_self)}, {"lim", json_min(s.min_h_lim)}}},

@@ -26,6 +26,8 @@ struct EpisodeConfig {
   FilterMode filter = FilterMode::kSemantic;
   bool monitor = false;                // run unfiltered, log what the filter would have done
   int steps = 1350;                    // 30 s at 45 Hz
+  std::string operator_kind = "teleop";  // "teleop" (scripted waypoints) or "adversarial" (random dashes)
+  double adversarial_speed_m_s = 0.4;
   std::string context_path;            // semantic context JSON; empty: the dataset's ground truth
   std::string cases_path;              // ground-truth dataset (default llm/data/constraints.jsonl)
   robot::BackendConfig robot;

@@ -42,9 +42,15 @@ std::vector<Eigen::Vector3d> crossing_waypoints(const sim::SceneDescription& sce
     Eigen::Vector3d lo, hi;
     object_box(*o, lo, hi);
     const Eigen::Vector3d c = 0.5 * (lo + hi);
-    const bool floating = lo.z() > 0.2;
+    // Floating: its largest part (a balloon's body, not its string) is well above the table.
+    const auto largest = std::max_element(o->parts.begin(), o->parts.end(), [](const auto& a, const auto& b) {
+      return a.volume() < b.volume();
+    });
+    Eigen::Vector3d body_lo, body_hi;
+    largest->bounding_box(body_lo, body_hi);
+    const bool floating = body_lo.z() > 0.2;
     if (floating) {
-      add({c.x(), c.y(), lo.z() - 0.12});               // under it
+      add({c.x(), c.y(), body_lo.z() - 0.12});          // under it
       add({c.x() - (hi.x() - lo.x()) / 2 - 0.08, c.y(), c.z()});   // beside it
     } else {
       add({c.x(), c.y(), std::max(hi.z() + 0.12, 0.25)});          // through its "above" region
@@ -93,6 +99,42 @@ Twist ScriptedTeleoperator::command(const Eigen::Vector3d& tcp, double dt) {
   filtered_.linear += b * (raw.linear - filtered_.linear);
   filtered_.angular += b * (raw.angular - filtered_.angular);
   return filtered_;
+}
+
+AdversarialOperator::AdversarialOperator(const sim::SceneDescription& scene, double max_speed, double max_rotation,
+                                         std::uint64_t seed)
+    : max_speed_(max_speed), max_rotation_(max_rotation), rng_(seed) {
+  for (const auto& o : scene.objects) {
+    if (o.is_support) continue;
+    Eigen::Vector3d lo, hi;
+    object_box(o, lo, hi);
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    targets_.push_back(c);
+    targets_.push_back({c.x(), c.y(), hi.z() + 0.1});
+    targets_.push_back({c.x(), c.y(), lo.z() - 0.1});
+  }
+}
+
+void AdversarialOperator::new_segment(const Eigen::Vector3d& tcp) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  remaining_s_ = 0.3 + 1.2 * unit(rng_);
+  aiming_ = !targets_.empty() && unit(rng_) < 0.6;
+  const double speed = max_speed_ * (0.3 + 0.7 * unit(rng_));
+  if (aiming_) {
+    target_ = targets_[static_cast<size_t>(unit(rng_) * targets_.size()) % targets_.size()];
+    current_.linear = speed * (target_ - tcp).normalized();
+  } else {
+    current_.linear = speed * Eigen::Vector3d(g(rng_), g(rng_), g(rng_)).normalized();
+  }
+  current_.angular = max_rotation_ * unit(rng_) * Eigen::Vector3d(g(rng_), g(rng_), g(rng_)).normalized();
+}
+
+Twist AdversarialOperator::command(const Eigen::Vector3d& tcp, double dt) {
+  remaining_s_ -= dt;
+  if (remaining_s_ <= 0) new_segment(tcp);
+  if (aiming_) current_.linear = current_.linear.norm() * (target_ - tcp).normalized();
+  return current_;
 }
 
 }  // namespace semsafe::runner

@@ -38,14 +38,24 @@ struct TeleopSettings {
 std::vector<Eigen::Vector3d> crossing_waypoints(const sim::SceneDescription& scene, const Eigen::Vector3d& start,
                                                 std::uint64_t seed);
 
-class ScriptedTeleoperator {
+// What drives an episode: a twist per control step from the current TCP position.
+class Operator {
+ public:
+  virtual ~Operator() = default;
+  virtual Twist command(const Eigen::Vector3d& tcp, double dt) = 0;
+  virtual std::size_t waypoints_total() const { return 0; }
+  virtual std::size_t waypoints_reached() const { return 0; }
+};
+
+class ScriptedTeleoperator final : public Operator {
  public:
   ScriptedTeleoperator(std::vector<Eigen::Vector3d> waypoints, const TeleopSettings& settings, std::uint64_t seed);
 
   // The twist for this control step, given the current TCP position; dt is the control period.
-  Twist command(const Eigen::Vector3d& tcp, double dt);
+  Twist command(const Eigen::Vector3d& tcp, double dt) override;
   bool done() const { return next_ >= waypoints_.size(); }
-  std::size_t waypoints_reached() const { return reached_; }   // within tolerance, not timed out
+  std::size_t waypoints_total() const override { return waypoints_.size(); }
+  std::size_t waypoints_reached() const override { return reached_; }   // within tolerance, not timed out
   const std::vector<Eigen::Vector3d>& waypoints() const { return waypoints_; }
 
  private:
@@ -59,6 +69,27 @@ class ScriptedTeleoperator {
   Eigen::Vector3d rotation_axis_ = Eigen::Vector3d::UnitX();
   Eigen::Vector3d noise_ = Eigen::Vector3d::Zero();
   Twist filtered_;
+};
+
+// Random and adversarial commands for invariance tests: segments of 0.3 to 1.5 s, each either a
+// random direction or a dash straight at a random object (at, above or below it), at up to
+// max_speed, with random wrist rotation; no low-pass filter, so commands change abruptly.
+class AdversarialOperator final : public Operator {
+ public:
+  AdversarialOperator(const sim::SceneDescription& scene, double max_speed_m_s, double max_rotation_rad_s,
+                      std::uint64_t seed);
+  Twist command(const Eigen::Vector3d& tcp, double dt) override;
+
+ private:
+  void new_segment(const Eigen::Vector3d& tcp);
+
+  std::vector<Eigen::Vector3d> targets_;
+  double max_speed_, max_rotation_;
+  std::mt19937_64 rng_;
+  double remaining_s_ = 0.0;
+  bool aiming_ = false;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  Twist current_;
 };
 
 }  // namespace semsafe::runner

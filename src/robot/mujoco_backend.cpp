@@ -6,6 +6,9 @@
 #include <string>
 
 namespace semsafe::robot {
+namespace {
+constexpr double kFrictionSmoothingRadS = 0.01;
+}  // namespace
 
 MujocoBackend::MujocoBackend(const sim::SimModel& sim, const BackendConfig& config)
     : sim_(sim), config_(config) {
@@ -72,7 +75,10 @@ void MujocoBackend::physics_step() {
                            q + config_.max_tracking_error_rad);
     data_->ctrl[j] = q_ref_[j] + feedforward_gain_[j] * command_[j];
     const int dof = sim_.arm_dof(j);
-    data_->qfrc_applied[dof] = config_.gravity_compensation ? data_->qfrc_bias[dof] : 0.0;
+    // Gravity/Coriolis and Coulomb-friction feed-forward, as the FR3's joint controller
+    // compensates them; the friction term is smoothed around zero velocity.
+    const double friction = model_->dof_frictionloss[dof] * std::tanh(command_[j] / kFrictionSmoothingRadS);
+    data_->qfrc_applied[dof] = config_.gravity_compensation ? data_->qfrc_bias[dof] + friction : 0.0;
   }
   mj_step2(model_, data_);
 }
