@@ -1,5 +1,8 @@
 // `semsafe synth`, `semsafe eval-synth` and `semsafe bench table1`: semantic constraint synthesis
 // (section IV-B) with the offline reasoner (default) or an OpenAI-compatible model.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <memory>
 
@@ -27,7 +30,20 @@ void add_llm_flags(CLI::App* cmd, LlmFlags& f, bool with_strategy) {
   cmd->add_option("--cache-dir", f.cache_dir, "Response cache directory");
 }
 
+// stdout carries the JSON and tables these commands print; spdlog's default logger writes to
+// stdout, so the client's warnings would corrupt it. Route logging to stderr instead.
+void logs_to_stderr() {
+  static const bool done = [] {
+    auto logger = std::make_shared<spdlog::logger>("semsafe", std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+    logger->set_level(spdlog::default_logger()->level());
+    spdlog::set_default_logger(logger);
+    return true;
+  }();
+  (void)done;
+}
+
 llm::LlmConfig resolve(const LlmFlags& f) {
+  logs_to_stderr();
   llm::LlmConfig c = f.config.empty() ? llm::LlmConfig{} : llm::load_llm_config(f.config);
   llm::LlmOverrides o;
   if (!f.backend.empty()) o.backend = f.backend;
