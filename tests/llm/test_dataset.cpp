@@ -18,7 +18,7 @@ const CaseSet& dataset() {
   return c;
 }
 
-TEST(Dataset, HasSixtyRowsOfBothKindsAndAtLeastAThirdNegativePairs) {
+TEST(ConstraintDataset, HasSixtyRowsOfBothKindsAndAtLeastAThirdNegativePairs) {
   const auto& d = dataset();
   EXPECT_GE(d.pairs.size() + d.poses.size(), 60u);
   EXPECT_GE(d.poses.size(), 8u);
@@ -30,7 +30,7 @@ TEST(Dataset, HasSixtyRowsOfBothKindsAndAtLeastAThirdNegativePairs) {
   EXPECT_GT(cautions, 0u);
 }
 
-TEST(Dataset, CoversEveryHeldObjectAndLabelOfTheRepositoryScenes) {
+TEST(ConstraintDataset, CoversEveryHeldObjectAndLabelOfTheRepositoryScenes) {
   std::set<std::pair<std::string, std::string>> have;
   for (const auto& p : dataset().pairs) have.insert({p.held, p.object});
   std::set<std::string> poses;
@@ -50,7 +50,7 @@ TEST(Dataset, CoversEveryHeldObjectAndLabelOfTheRepositoryScenes) {
   for (const char* h : {"metal cup", "spray can", "lit candle", "cup of water", "heavy pan"}) require(h, kitchen);
 }
 
-TEST(Dataset, RowsStateTheirProvenanceAndTheRelationsTheyUse) {
+TEST(ConstraintDataset, RowsStateTheirProvenanceAndTheRelationsTheyUse) {
   const std::string text = core::read_text_file(test::repo_file("llm/data/constraints.jsonl"));
   std::size_t start = 0, line = 0;
   while (start < text.size()) {
@@ -63,7 +63,7 @@ TEST(Dataset, RowsStateTheirProvenanceAndTheRelationsTheyUse) {
   EXPECT_EQ(line, dataset().pairs.size() + dataset().poses.size());
 }
 
-TEST(Dataset, OfflineReasonerReachesNinetyPercentPrecisionAndRecall) {
+TEST(ConstraintDataset, OfflineReasonerReachesNinetyPercentPrecisionAndRecall) {
   OfflineSynthesizer s;
   const EvalReport r = evaluate(dataset(), s);
   std::string mistakes;
