@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <optional>
 
 #include "core/io.h"
@@ -14,6 +15,7 @@ namespace {
 
 using nlohmann::json;
 constexpr const char* kFormat = "semsafe-llm-cache-1";
+constexpr std::size_t kRecordChunk = 1024;
 
 json request_identity(const std::string& model, const CompletionRequest& r) {
   json messages = json::array();
@@ -102,24 +104,30 @@ std::vector<CompletionResult> CachingChatClient::complete(const std::vector<Comp
   }
   if (to_ask.empty()) return results;
 
-  std::vector<CompletionRequest> batch;
-  batch.reserve(to_ask.size());
-  for (std::size_t i : to_ask) batch.push_back(requests[i]);
-  std::vector<CompletionResult> answered = inner_->complete(batch);
-  for (std::size_t n = 0; n < to_ask.size(); ++n) {
-    const std::size_t i = to_ask[n];
-    results[i] = answered[n];
-    json entry = request_identity(model_, requests[i]);
-    entry["format"] = kFormat;
-    entry["key"] = keys[i];
-    entry["tag"] = requests[i].tag;
-    entry["ok"] = answered[n].ok;
-    if (answered[n].ok)
-      entry["content"] = answered[n].content;
-    else
-      entry["error"] = answered[n].error;
-    core::write_file_atomic(entry_path(keys[i]), entry.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
-    ++stats_.stored;
+  // Ask in chunks and store each chunk as it completes, so that an interrupted recording keeps
+  // what it has paid for; a chunk is still far wider than any useful concurrency.
+  for (std::size_t begin = 0; begin < to_ask.size(); begin += kRecordChunk) {
+    const std::size_t end = std::min(to_ask.size(), begin + kRecordChunk);
+    std::vector<CompletionRequest> batch;
+    batch.reserve(end - begin);
+    for (std::size_t n = begin; n < end; ++n) batch.push_back(requests[to_ask[n]]);
+    std::vector<CompletionResult> answered = inner_->complete(batch);
+    for (std::size_t n = begin; n < end; ++n) {
+      const std::size_t i = to_ask[n];
+      const CompletionResult& a = answered[n - begin];
+      results[i] = a;
+      json entry = request_identity(model_, requests[i]);
+      entry["format"] = kFormat;
+      entry["key"] = keys[i];
+      entry["tag"] = requests[i].tag;
+      entry["ok"] = a.ok;
+      if (a.ok)
+        entry["content"] = a.content;
+      else
+        entry["error"] = a.error;
+      core::write_file_atomic(entry_path(keys[i]), entry.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+      ++stats_.stored;
+    }
   }
   spdlog::debug("cache: {} hits, {} asked and stored under {}", requests.size() - to_ask.size(), to_ask.size(),
                 config_.dir);
