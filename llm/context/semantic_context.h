@@ -16,7 +16,7 @@
 namespace semsafe::context {
 
 // The twelve spatial relations of the filter. Their geometric meaning (which envelope each one
-// becomes) is defined in filter/envelopes/relation_envelope.h.
+// becomes) is defined in src/envelopes/spatial_relations.h.
 enum class SpatialRelation {
   kAbove, kBelow, kAround, kNear, kLeftOf, kRightOf,
   kInFrontOf, kBehind, kInside, kOnTopOf, kUnder, kNextTo,

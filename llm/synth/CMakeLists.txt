@@ -30,13 +30,3 @@ target_compile_definitions(semsafe_llm PRIVATE SEMSAFE_SOURCE_DATA_DIR="${SEMSAF
 semsafe_library(semsafe_llm_fake_server
   SOURCES testing/fake_openai_server.cpp
   DEPS semsafe_llm httplib::httplib nlohmann_json::nlohmann_json Threads::Threads)
-
-# `semsafe synth`, `eval-synth` and `bench table1` live in src/cli/cmd_llm.cpp, which the CLI
-# compiles with all of src/cli/*.cpp; link this library into the CLI once src/cli has defined it
-# (deferred to the end of the top-level directory, which adds src/cli after llm/).
-function(semsafe_link_llm_into_cli)
-  if(TARGET semsafe AND EXISTS ${PROJECT_SOURCE_DIR}/src/cli/cmd_llm.cpp)
-    target_link_libraries(semsafe PRIVATE semsafe_llm)
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL semsafe_link_llm_into_cli)

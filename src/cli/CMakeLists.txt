@@ -1,4 +1,5 @@
-# The one command-line program, `semsafe`, with a subcommand per stage.
-file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(semsafe ${cli_sources})
-target_link_libraries(semsafe PRIVATE semsafe_core semsafe_sim semsafe_render semsafe_runner CLI11::CLI11 spdlog::spdlog)
+# The one command-line program, `semsafe`, with a subcommand per stage (one cmd_*.cpp each,
+# registered in commands.cpp).
+add_executable(semsafe main.cpp commands.cpp cmd_render.cpp cmd_run.cpp cmd_llm.cpp)
+target_link_libraries(semsafe PRIVATE semsafe_core semsafe_sim semsafe_render semsafe_runner semsafe_llm
+                      CLI11::CLI11 spdlog::spdlog)

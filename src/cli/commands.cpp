@@ -31,6 +31,7 @@ CLI::App& bench_command(CLI::App& app) {
 void register_all_commands(CLI::App& app) {
   register_render_commands(app);
   register_run_commands(app);
+  register_llm_commands(app);
 }
 
 }  // namespace semsafe::cli

@@ -23,5 +23,6 @@ CLI::App& bench_command(CLI::App& app);
 // Per-area registration functions, one per cmd_*.cpp.
 void register_render_commands(CLI::App& app);
 void register_run_commands(CLI::App& app);
+void register_llm_commands(CLI::App& app);   // synth, eval-synth, bench table1
 
 }  // namespace semsafe::cli

@@ -1,5 +1,7 @@
 // semsafe: one command-line program with a subcommand per stage of the pipeline.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <exception>
@@ -8,6 +10,8 @@
 #include "cli/commands.h"
 
 int main(int argc, char** argv) {
+  // Logs go to stderr: stdout carries JSON and tables that users pipe on.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("semsafe"));
   CLI::App app{"semsafe: semantic safety filter simulation and benchmarking harness for the FR3"};
   app.require_subcommand(1);
   // Usage errors as one line, like every other error of the CLI.
