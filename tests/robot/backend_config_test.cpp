@@ -53,6 +53,7 @@ TEST(BackendConfig, ControlFasterThanPhysicsIsAnError) {
   EXPECT_NE(error_of({{"control_rate_hz", 2000}}).find("exceeds"), std::string::npos);
 }
 
+#ifndef SEMSAFE_HAVE_LIBFRANKA   // with libfranka this would try to connect to the robot
 TEST(BackendFactory, FrankaIsRefusedClearlyInABuildWithoutLibfranka) {
   BackendConfig c;
   c.backend = "franka";
@@ -64,6 +65,7 @@ TEST(BackendFactory, FrankaIsRefusedClearlyInABuildWithoutLibfranka) {
     EXPECT_NE(std::string(e.what()).find("libfranka"), std::string::npos);
   }
 }
+#endif
 
 TEST(BackendFactory, MujocoBackendIsMadeFromTheScene) {
   const auto sim = sim::SimModel::build(sim::load_scene("books"), sim::load_held_object("none"));
