@@ -17,24 +17,10 @@
 #error "this test must be compiled with EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_new_calls{0};
+#include "support/counting_new.h"
 
-void* counted_alloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using semsafe::test::g_allocations;
+using semsafe::test::g_counting;
 
 namespace semsafe::qp {
 namespace {
@@ -43,7 +29,7 @@ namespace {
 class NoAllocationScope {
  public:
   NoAllocationScope() {
-    g_new_calls = 0;
+    g_allocations = 0;
     g_counting = true;
     Eigen::internal::set_is_malloc_allowed(false);
   }
@@ -51,7 +37,7 @@ class NoAllocationScope {
   long stop() {
     Eigen::internal::set_is_malloc_allowed(true);
     g_counting = false;
-    return g_new_calls.load();
+    return g_allocations.load();
   }
 };
 

@@ -15,25 +15,10 @@
 #error "this test must be compiled with EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
+#include "support/counting_new.h"
 
-void* counted(std::size_t size) {
-  if (g_counting.load()) ++g_allocations;
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted(size); }
-void* operator new[](std::size_t size) { return counted(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return std::malloc(size == 0 ? 1 : size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using semsafe::test::g_allocations;
+using semsafe::test::g_counting;
 
 namespace semsafe::filter {
 namespace {
