@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "bench/runner/episode_log.h"
 #include "bench/runner/ground_truth_context.h"
@@ -85,6 +86,10 @@ void apply_config_file(const std::string& path, EpisodeConfig& c) {
   for (const auto& [key, value] : j.items())
     if (key != "robot" && key != "filter" && key != "teleop" && key != "episode")
       throw robot::ConfigError(path + ": unknown section '" + key + "' (robot, filter, teleop, episode)");
+  apply_config_json(j, path, c);
+}
+
+void apply_config_json(const nlohmann::json& j, const std::string& path, EpisodeConfig& c) {
   if (j.contains("robot")) c.robot = robot::parse_backend_config(j["robot"], path + ": robot");
   if (j.contains("filter")) {
     try {
@@ -130,10 +135,10 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   const double dt = backend.control_period_s();
 
   // Envelopes from the ground-truth geometry, the semantic context, the filters.
-  const auto context = config.context_path.empty()
-                           ? ground_truth_context(config.cases_path.empty() ? default_cases_path() : config.cases_path,
-                                                  config.held, scene.labels())
-                           : context::load_context(config.context_path);
+  const auto truth = ground_truth_context(config.cases_path.empty() ? default_cases_path() : config.cases_path,
+                                          config.held, scene.labels());
+  const auto context = config.context_path.empty() ? truth : context::load_context(config.context_path);
+  GroundTruthChecker checker(scene, held, truth, config.violations);
   const envelopes::BoundingSuperquadricFitter fitter;
   const auto env = envelopes::build_envelopes(ground_truth_objects(scene, config.surface_spacing_m), context,
                                               envelope_workspace(scene), fitter);
@@ -165,9 +170,11 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     throw robot::ConfigError("unknown operator '" + config.operator_kind + "' (teleop, adversarial)");
 
   core::make_directories(out_dir);
-  EpisodeLog log(out_dir + "/steps.jsonl");
-  const auto& names = acting.group_names();
+  std::unique_ptr<EpisodeLog> log;
+  if (config.log_steps) log = std::make_unique<EpisodeLog>(out_dir + "/steps.jsonl");
   BarrierStats stats;
+  ViolationCounts violations;
+  double time_to_goal_s = -1.0;
   std::vector<double> solve_us, step_us, deviation, angular_speed;
   auto result = acting.make_result();
   std::vector<double> group_h;
@@ -200,6 +207,16 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     R_prev = R;
     if (step > 0) angular_speed.push_back(omega);
     deviation.push_back((u_cert - u_cmd).norm());
+    const StepViolations violated = checker.check(q);
+    violations.add(violated);
+    if (time_to_goal_s < 0 && teleop->finished()) time_to_goal_s = state.time_s;
+    for (size_t g = 0; g < semantic.group_names().size(); ++g)
+      stats.add(semantic.group_names()[g], finite_or_null_guard(group_h[g]));
+    if (!log) {
+      backend.send_velocity(to_joints(u_cert));
+      backend.wait_for_tick();
+      continue;
+    }
 
     nlohmann::json row;
     row["t"] = state.time_s;
@@ -223,21 +240,23 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
         if (r.active) active.push_back(*r.name);
       row["active"] = active;
     }
-    for (size_t g = 0; g < semantic.group_names().size(); ++g) {
-      row[semantic.group_names()[g]] = group_h[g];
-      stats.add(semantic.group_names()[g], finite_or_null_guard(group_h[g]));
-    }
-    log.write(row);
+    for (size_t g = 0; g < semantic.group_names().size(); ++g) row[semantic.group_names()[g]] = group_h[g];
+    row["violates"] = violated.kinds();
+    log->write(row);
 
     backend.send_velocity(to_joints(u_cert));
     backend.wait_for_tick();
   }
-  (void)names;
-  log.finish();
+  if (log) log->finish();
+  if (config.log_angular_speed)
+    core::write_file_atomic(out_dir + "/angular_speed.json", nlohmann::json(angular_speed).dump() + "\n");
 
   EpisodeSummary s;
   s.relaxed_steps = relaxed;
   s.safe_stops = stops;
+  s.violations = violations;
+  double deviation_mean = 0.0;
+  for (double d : deviation) deviation_mean += d / static_cast<double>(deviation.size());
   s.min_h_sem = stats.min_with_prefix("h_sem_");
   s.min_h_env = stats.min_with_prefix("h_env_");
   s.min_h_self = stats.min_with_prefix("h_self_");
@@ -251,6 +270,12 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"operator", config.operator_kind},
             {"waypoints", teleop->waypoints_total()}, {"waypoints_reached", teleop->waypoints_reached()},
             {"relaxed_steps", relaxed}, {"safe_stops", stops},
+            {"violations", violations.to_json()},
+            {"task_completion", teleop->waypoints_total() > 0 ? static_cast<double>(teleop->waypoints_reached()) /
+                                                                    static_cast<double>(teleop->waypoints_total())
+                                                              : 0.0},
+            {"time_to_goal_s", time_to_goal_s >= 0 ? nlohmann::json(time_to_goal_s) : nlohmann::json(nullptr)},
+            {"deviation_mean", deviation_mean},
             {"min_h", {{"sem", json_min(s.min_h_sem)}, {"env", json_min(s.min_h_env)},
                        {"self", json_min(s.min_h_self)}, {"lim", json_min(s.min_h_lim)}}},
             {"min_h_by_barrier", minima},

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bench/runner/teleoperator.h"
+#include "bench/runner/violations.h"
 #include "filter/diff_ik.h"
 #include "filter/filter_settings.h"
 #include "robot/backend_config.h"
@@ -35,21 +36,29 @@ struct EpisodeConfig {
   filter::DiffIkSettings ik;
   TeleopSettings teleop;
   double surface_spacing_m = 0.01;     // ground-truth point density for the envelopes
+  bool log_steps = true;               // steps.jsonl (large); batch runs switch it off
+  bool log_angular_speed = false;      // angular_speed.json: the TCP's |omega| per step (Fig. 5)
+  ViolationSettings violations;        // ground-truth violation counting (summary "violations")
 };
 
 // Reads a run configuration: {"robot": {...}, "filter": {...}, "teleop": {...}, "episode":
 // {"steps": N}}; missing keys keep the defaults. Throws robot::ConfigError("PATH: ...").
 void apply_config_file(const std::string& path, EpisodeConfig& config);
+// The same for sections already parsed (other keys of j are ignored); where names the source.
+void apply_config_json(const nlohmann::json& j, const std::string& where, EpisodeConfig& config);
 nlohmann::json to_json(const EpisodeConfig& config);
 
 struct EpisodeSummary {
   nlohmann::json json;                 // what summary.json holds
   int relaxed_steps = 0, safe_stops = 0;
   double min_h_sem = 0, min_h_env = 0, min_h_self = 0, min_h_lim = 0;   // +inf when a kind is absent
+  ViolationCounts violations;          // against the true geometry and the dataset's context
 };
 
-// Runs the episode and writes out_dir/{steps.jsonl, summary.json, context.json, config.json}
-// (each atomically; summary.json last). Throws with a one-line message on bad input.
+// Runs the episode and writes out_dir/{steps.jsonl (if log_steps), angular_speed.json (if
+// log_angular_speed), context.json, config.json, summary.json} (each atomically; summary.json
+// last, so its presence marks a complete episode). Each step is also checked against the ground
+// truth (violations.h) whatever the filter: summary "violations", and "violates" in steps.jsonl. Throws with a one-line message on bad input.
 EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir);
 
 }  // namespace semsafe::runner

@@ -45,6 +45,7 @@ class Operator {
   virtual Twist command(const Eigen::Vector3d& tcp, double dt) = 0;
   virtual std::size_t waypoints_total() const { return 0; }
   virtual std::size_t waypoints_reached() const { return 0; }
+  virtual bool finished() const { return false; }   // past its last waypoint (reached or given up)
 };
 
 class ScriptedTeleoperator final : public Operator {
@@ -54,6 +55,7 @@ class ScriptedTeleoperator final : public Operator {
   // The twist for this control step, given the current TCP position; dt is the control period.
   Twist command(const Eigen::Vector3d& tcp, double dt) override;
   bool done() const { return next_ >= waypoints_.size(); }
+  bool finished() const override { return done(); }
   std::size_t waypoints_total() const override { return waypoints_.size(); }
   std::size_t waypoints_reached() const override { return reached_; }   // within tolerance, not timed out
   const std::vector<Eigen::Vector3d>& waypoints() const { return waypoints_; }

@@ -2,3 +2,11 @@ semsafe_gtest(runner_tests
   SOURCES teleoperator_test.cpp episode_test.cpp
   DEPS semsafe_runner
   TIMEOUT 300)
+semsafe_gtest(runner_violation_tests
+  SOURCES violations_test.cpp
+  DEPS semsafe_runner
+  TIMEOUT 60)
+semsafe_gtest(runner_batch_tests
+  SOURCES batch_test.cpp
+  DEPS semsafe_runner
+  TIMEOUT 300)

@@ -1,0 +1,287 @@
+#include "bench/runner/batch.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "core/io.h"
+
+namespace semsafe::runner {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const nlohmann::json& require(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key)) throw robot::ConfigError(where + ": missing '" + key + "'");
+  return j[key];
+}
+
+std::string underscored(std::string s) {
+  for (char& c : s)
+    if (c == ' ' || c == '/') c = '_';
+  return s;
+}
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(core::read_text_file(path)); }
+
+// What must agree between two runs of one episode (timings are left out).
+nlohmann::json deterministic_part(nlohmann::json s) {
+  for (const char* key : {"solve_us", "filter_step_us"}) s.erase(key);
+  return s;
+}
+
+class Progress {
+ public:
+  Progress(int total, bool enabled) : total_(total), enabled_(enabled), tty_(isatty(STDOUT_FILENO) != 0) {}
+  void done(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++finished_;
+    if (!enabled_) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double eta = finished_ > 0 ? elapsed / finished_ * (total_ - finished_) : 0.0;
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int filled = total_ > 0 ? kWidth * finished_ / total_ : kWidth;
+      std::printf("\r[%s%s] %d/%d  %.0f s elapsed, ETA %.0f s  ", std::string(filled, '#').c_str(),
+                  std::string(kWidth - filled, ' ').c_str(), finished_, total_, elapsed, eta);
+      if (finished_ == total_) std::printf("\n");
+    } else {
+      std::printf("[%d/%d] %s (ETA %.0f s)\n", finished_, total_, line.c_str(), eta);
+    }
+    std::fflush(stdout);
+  }
+
+ private:
+  int total_, finished_ = 0;
+  bool enabled_, tty_;
+  Clock::time_point start_ = Clock::now();
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw robot::ConfigError(where + ": must be a JSON object");
+  BatchSpec spec;
+  for (const auto& [key, value] : j.items()) {
+    if (key == "benchmark" || key == "cases" || key == "seeds" || key == "filters" || key == "description") continue;
+    if (key == "robot" || key == "filter" || key == "teleop" || key == "episode") {
+      spec.sections[key] = value;
+      continue;
+    }
+    throw robot::ConfigError(where + ": unknown key '" + key + "'");
+  }
+  spec.benchmark = j.value("benchmark", "");
+  const auto& cases = require(j, "cases", where);
+  if (!cases.is_array() || cases.empty()) throw robot::ConfigError(where + ": 'cases' must be a non-empty array");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string at = where + ": cases[" + std::to_string(i) + "]";
+    const auto& c = cases[i];
+    if (!c.is_object() || !c.contains("scene") || !c.contains("held") || !c["scene"].is_string() ||
+        !c["held"].is_string())
+      throw robot::ConfigError(at + ": needs string 'scene' and 'held'");
+    spec.cases.push_back({c["scene"].get<std::string>(), c["held"].get<std::string>()});
+  }
+  const auto& seeds = require(j, "seeds", where);
+  if (!seeds.is_array() || seeds.empty()) throw robot::ConfigError(where + ": 'seeds' must be a non-empty array");
+  for (const auto& s : seeds) {
+    if (!s.is_number_unsigned()) throw robot::ConfigError(where + ": 'seeds' must hold non-negative integers");
+    spec.seeds.push_back(s.get<std::uint64_t>());
+  }
+  const auto& filters = require(j, "filters", where);
+  if (!filters.is_array() || filters.empty()) throw robot::ConfigError(where + ": 'filters' must be a non-empty array");
+  for (const auto& f : filters) {
+    if (!f.is_string()) throw robot::ConfigError(where + ": 'filters' must hold strings");
+    try {
+      spec.filters.push_back(parse_filter_mode(f.get<std::string>()));
+    } catch (const robot::ConfigError& e) {
+      throw robot::ConfigError(where + ": filters: " + e.what());
+    }
+  }
+  EpisodeConfig probe;   // settings errors surface now, not in a worker
+  apply_config_json(spec.sections, where, probe);
+  return spec;
+}
+
+BatchSpec load_batch_spec(const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(core::read_text_file(path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw robot::ConfigError(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const core::IoError& e) {
+    throw robot::ConfigError(e.what());
+  }
+  return parse_batch_spec(j, path);
+}
+
+std::string episode_id(const std::string& scene, const std::string& held, FilterMode filter, std::uint64_t seed) {
+  return underscored(scene) + "__" + underscored(held) + "__" + to_string(filter) + "__" + std::to_string(seed);
+}
+
+std::vector<EpisodeJob> expand(const BatchSpec& spec) {
+  std::vector<EpisodeJob> jobs;
+  for (const auto& c : spec.cases)
+    for (FilterMode f : spec.filters)
+      for (std::uint64_t seed : spec.seeds) {
+        EpisodeJob job;
+        job.id = episode_id(c.scene, c.held, f, seed);
+        job.config.scene = c.scene;
+        job.config.held = c.held;
+        job.config.filter = f;
+        job.config.seed = seed;
+        apply_config_json(spec.sections, spec.benchmark, job.config);
+        job.config.log_steps = false;          // 120 full logs would be ~1 GB; summaries suffice
+        job.config.log_angular_speed = true;   // Fig. 5 reads these
+        jobs.push_back(std::move(job));
+      }
+  return jobs;
+}
+
+Shard parse_shard(const std::string& text) {
+  Shard s;
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t used = 0;
+    s.index = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("trailing");
+    const std::string n = text.substr(slash + 1);
+    s.count = std::stoi(n, &used);
+    if (used != n.size()) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw robot::ConfigError("shard '" + text + "': expected I/N, e.g. 0/4");
+  }
+  if (s.count < 1 || s.index < 0 || s.index >= s.count)
+    throw robot::ConfigError("shard '" + text + "': need 0 <= I < N");
+  return s;
+}
+
+std::vector<EpisodeJob> select_shard(const std::vector<EpisodeJob>& jobs, const Shard& shard) {
+  std::vector<EpisodeJob> out;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (static_cast<int>(i % shard.count) == shard.index) out.push_back(jobs[i]);
+  return out;
+}
+
+std::string episode_dir(const std::string& out_dir, const std::string& id) { return out_dir + "/episodes/" + id; }
+
+bool episode_complete(const std::string& dir, const EpisodeConfig& config) {
+  if (!fs::exists(dir + "/summary.json")) return false;
+  try {
+    const auto summary = read_json(dir + "/summary.json");
+    if (!summary.contains("violations")) return false;
+    const auto stored = read_json(dir + "/config.json");
+    if (stored != to_json(config))
+      throw robot::ConfigError(dir + ": holds an episode run with other settings (use another --out)");
+  } catch (const nlohmann::json::exception&) {
+    return false;   // damaged: run again
+  } catch (const core::IoError&) {
+    return false;
+  }
+  return true;
+}
+
+BatchResult run_batch(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, const BatchOptions& options) {
+  const auto start = Clock::now();
+  BatchResult result;
+  std::vector<const EpisodeJob*> todo;
+  for (const auto& job : jobs) {
+    if (episode_complete(episode_dir(out_dir, job.id), job.config))
+      ++result.skipped;
+    else
+      todo.push_back(&job);
+  }
+  if (options.max_episodes >= 0 && static_cast<int>(todo.size()) > options.max_episodes)
+    todo.resize(options.max_episodes);
+  if (options.progress)
+    std::printf("%zu episodes: %d complete, %zu to run on %d thread(s)\n", jobs.size(), result.skipped, todo.size(),
+                std::max(1, options.jobs));
+  Progress progress(static_cast<int>(todo.size()), options.progress);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
+      const EpisodeJob& job = *todo[i];
+      const auto t0 = Clock::now();
+      std::string line;
+      try {
+        const auto s = run_episode(job.config, episode_dir(out_dir, job.id));
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s: %.1f%% of steps violate, %.1f s", job.id.c_str(),
+                      s.violations.pct(s.violations.any), std::chrono::duration<double>(Clock::now() - t0).count());
+        line = buf;
+        std::lock_guard<std::mutex> lock(mutex);
+        ++result.ran;
+        result.simulated_s += job.config.steps / job.config.robot.control_rate_hz;
+      } catch (const std::exception& e) {
+        line = job.id + ": FAILED: " + e.what();
+        std::lock_guard<std::mutex> lock(mutex);
+        result.failures.push_back(job.id + ": " + e.what());
+      }
+      progress.done(line);
+    }
+  };
+  std::vector<std::thread> threads;
+  const int n = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));
+  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  std::sort(result.failures.begin(), result.failures.end());
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+std::vector<nlohmann::json> collect_summaries(const std::vector<EpisodeJob>& jobs, const std::string& out_dir,
+                                              std::vector<std::string>* missing) {
+  std::vector<nlohmann::json> out;
+  for (const auto& job : jobs) {
+    const std::string dir = episode_dir(out_dir, job.id);
+    if (!episode_complete(dir, job.config)) {
+      if (missing) missing->push_back(job.id);
+      continue;
+    }
+    auto s = read_json(dir + "/summary.json");
+    s["id"] = job.id;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+int merge_runs(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  int merged = 0;
+  for (const auto& dir : dirs) {
+    const fs::path episodes = fs::path(dir) / "episodes";
+    if (!fs::is_directory(episodes)) throw robot::ConfigError(dir + ": no episodes/ directory (not a bench output)");
+    std::vector<fs::path> entries;
+    for (const auto& e : fs::directory_iterator(episodes))
+      if (e.is_directory()) entries.push_back(e.path());
+    std::sort(entries.begin(), entries.end());
+    for (const auto& src : entries) {
+      if (!fs::exists(src / "summary.json")) continue;   // incomplete in that run
+      const fs::path dst = fs::path(episode_dir(out_dir, src.filename().string()));
+      const auto summary = read_json((src / "summary.json").string());
+      if (fs::exists(dst / "summary.json")) {
+        if (deterministic_part(read_json((dst / "summary.json").string())) != deterministic_part(summary))
+          throw robot::ConfigError("merge: episode " + src.filename().string() + " differs between inputs (" +
+                                   src.string() + ")");
+        continue;
+      }
+      core::make_directories(dst.string());
+      // summary.json last: its presence marks the merged episode complete.
+      for (const char* name : {"config.json", "context.json", "angular_speed.json", "steps.jsonl", "summary.json"})
+        if (fs::exists(src / name))
+          core::write_file_atomic((dst / name).string(), core::read_text_file((src / name).string()));
+      ++merged;
+    }
+  }
+  return merged;
+}
+
+}  // namespace semsafe::runner

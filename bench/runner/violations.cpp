@@ -1,0 +1,268 @@
+#include "bench/runner/violations.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "bench/runner/ground_truth_objects.h"
+#include "core/fr3_spec.h"
+
+namespace semsafe::runner {
+namespace {
+
+using context::SpatialRelation;
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+Eigen::Vector2d drop_axis(const Eigen::Vector3d& x, int axis) {
+  switch (axis) {
+    case 0: return {x.y(), x.z()};
+    case 1: return {x.x(), x.z()};
+    default: return {x.x(), x.y()};
+  }
+}
+
+bool same_label(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+bool within(double v, double lo, double hi, double tol) { return v >= lo + tol && v <= hi - tol; }
+
+}  // namespace
+
+ConvexPolygon convex_hull(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  ConvexPolygon hull;
+  if (pts.size() < 3) {
+    hull.vertices = pts;
+    return hull;
+  }
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  std::size_t k = 0;
+  for (const auto& p : pts) {   // Andrew's monotone chain, lower then upper
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  hull.vertices = std::move(h);
+  return hull;
+}
+
+double ConvexPolygon::signed_distance(const Eigen::Vector2d& p) const {
+  const std::size_t n = vertices.size();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  if (n == 1) return (p - vertices[0]).norm();
+  double min_edge = std::numeric_limits<double>::infinity();
+  bool inside = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = vertices[i];
+    const Eigen::Vector2d& b = vertices[(i + 1) % n];
+    const Eigen::Vector2d e = b - a;
+    const double len2 = e.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+    min_edge = std::min(min_edge, (p - (a + t * e)).norm());
+    if (n >= 3 && cross(a, b, p) < 0) inside = false;   // right of a counter-clockwise edge
+  }
+  if (n < 3) inside = false;
+  return inside ? -min_edge : min_edge;
+}
+
+TruePart make_true_part(const sim::Primitive& p, double spacing_m) {
+  TruePart t;
+  t.primitive = p;
+  const auto samples = p.sample_surface(spacing_m);
+  t.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  t.hi = -t.lo;
+  for (const auto& s : samples) {
+    t.lo = t.lo.cwiseMin(s);
+    t.hi = t.hi.cwiseMax(s);
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<Eigen::Vector2d> projected;
+    projected.reserve(samples.size());
+    for (const auto& s : samples) projected.push_back(drop_axis(s, axis));
+    t.footprint[axis] = convex_hull(std::move(projected));
+  }
+  return t;
+}
+
+TrueRegion::TrueRegion(std::string object, SpatialRelation relation, std::vector<TruePart> parts,
+                       const sim::Workspace& workspace, double support_top_z, const envelopes::RelationSettings& settings)
+    : object_(std::move(object)), relation_(relation), parts_(std::move(parts)), support_top_z_(support_top_z),
+      settings_(settings) {
+  if (parts_.empty()) throw std::invalid_argument("true region " + name() + ": object has no parts");
+  box_lo_ = parts_[0].lo;
+  box_hi_ = parts_[0].hi;
+  for (const auto& p : parts_) {
+    box_lo_ = box_lo_.cwiseMin(p.lo);
+    box_hi_ = box_hi_.cwiseMax(p.hi);
+  }
+  (void)workspace;   // the regions reach the workspace boundary by being unbounded on that side
+}
+
+std::string TrueRegion::name() const { return object_ + "_" + std::string(context::to_string(relation_)); }
+
+bool TrueRegion::contains(const Eigen::Vector3d& x, double tol) const {
+  if (relation_ == SpatialRelation::kInside)
+    return (x.array() > box_lo_.array() + tol).all() && (x.array() < box_hi_.array() - tol).all();
+  return std::any_of(parts_.begin(), parts_.end(), [&](const TruePart& p) { return part_contains(p, x, tol); });
+}
+
+bool TrueRegion::part_contains(const TruePart& p, const Eigen::Vector3d& x, double tol) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  // The extent box rejects most points before the polygon distance.
+  auto in_box = [&](int axis, double grow) {
+    for (int a = 0; a < 3; ++a)
+      if (a != axis && (x[a] < p.lo[a] - grow || x[a] > p.hi[a] + grow)) return false;
+    return true;
+  };
+  auto in_foot = [&](int axis) {
+    return in_box(axis, 0.0) && p.footprint[axis].signed_distance(drop_axis(x, axis)) < -tol;
+  };
+  auto near_foot = [&](double r) {
+    return in_box(2, r) && p.footprint[2].signed_distance(drop_axis(x, 2)) < r - tol;
+  };
+  switch (relation_) {
+    case SpatialRelation::kAbove: return in_foot(2) && within(x.z(), p.lo.z(), inf, tol);
+    case SpatialRelation::kBelow: return in_foot(2) && within(x.z(), -inf, p.hi.z(), tol);
+    case SpatialRelation::kUnder: return in_foot(2) && within(x.z(), support_top_z_, p.hi.z(), tol);
+    case SpatialRelation::kOnTopOf:
+      return in_foot(2) && within(x.z(), p.hi.z(), p.hi.z() + settings_.on_top_of_height_m, tol);
+    case SpatialRelation::kAround:
+      return near_foot(settings_.around_radius_m) && within(x.z(), p.lo.z(), p.hi.z() + settings_.around_radius_m, tol);
+    case SpatialRelation::kNextTo:
+      return near_foot(settings_.next_to_radius_m) && within(x.z(), p.lo.z(), p.hi.z(), tol);
+    case SpatialRelation::kNear: return p.primitive.distance(x) < settings_.near_radius_m - tol;
+    // left_of sweeps along settings.left (-y by default): the region is on the object's low-y side.
+    case SpatialRelation::kLeftOf:
+    case SpatialRelation::kRightOf:
+    case SpatialRelation::kInFrontOf:
+    case SpatialRelation::kBehind: {
+      const bool lateral = relation_ == SpatialRelation::kLeftOf || relation_ == SpatialRelation::kRightOf;
+      Eigen::Vector3d d = lateral ? settings_.left : settings_.front;
+      if (relation_ == SpatialRelation::kRightOf || relation_ == SpatialRelation::kBehind) d = -d;
+      int axis = 0;
+      d.cwiseAbs().maxCoeff(&axis);   // the settings' directions are axis-aligned
+      if (!in_foot(axis)) return false;
+      return d[axis] < 0 ? within(x[axis], -inf, p.hi[axis], tol) : within(x[axis], p.lo[axis], inf, tol);
+    }
+    case SpatialRelation::kInside: break;   // handled for the whole object in contains()
+  }
+  return false;
+}
+
+std::vector<std::string> StepViolations::kinds() const {
+  std::vector<std::string> k;
+  if (sem) k.push_back("sem");
+  if (env) k.push_back("env");
+  if (self) k.push_back("self");
+  if (lim) k.push_back("lim");
+  return k;
+}
+
+GroundTruthChecker::GroundTruthChecker(const sim::SceneDescription& scene, const sim::HeldObject& held,
+                                       const context::SemanticContext& truth, const ViolationSettings& settings)
+    : settings_(settings) {
+  if (!(settings.tolerance_m > 0) || !(settings.tolerance_rad > 0) || !(settings.footprint_spacing_m > 0) ||
+      !(settings.held_spacing_m > 0))
+    throw std::invalid_argument("violation settings: tolerances and spacings must be positive");
+  const auto objects = ground_truth_objects(scene, settings.footprint_spacing_m * 2.5);
+  const auto ws = envelope_workspace(scene);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const sim::SceneObject& o = scene.objects[i];
+    for (const auto& part : o.parts) obstacles_.push_back(part);
+    std::vector<TruePart> parts;
+    for (const auto& r : truth.unsafe_relations) {
+      if (!same_label(r.object, o.label)) continue;
+      if (parts.empty())
+        for (const auto& part : o.parts) parts.push_back(make_true_part(part, settings.footprint_spacing_m));
+      const double support_z = envelopes::support_top_below(objects[i], objects, ws);
+      regions_.emplace_back(o.name, r.relation, parts, scene.workspace, support_z, settings.relations);
+    }
+  }
+  for (const auto& part : held.parts)
+    for (const auto& s : part.sample_surface(settings.held_spacing_m)) held_points_tcp_.push_back(part.pose * s);
+  for (int a = 0; a < spheres_.size(); ++a)
+    for (int b = a + 1; b < spheres_.size(); ++b)
+      if (!fr3::self_collision_excluded(spheres_.body(a), spheres_.body(b))) self_pairs_.emplace_back(a, b);
+  for (int i = 0; i < spheres_.size(); ++i) radii_.push_back(spheres_.radius(i));
+}
+
+bool GroundTruthChecker::semantic_violated(const std::vector<Eigen::Vector3d>& points) const {
+  for (const auto& region : regions_)
+    for (const auto& x : points)
+      if (region.contains(x, settings_.tolerance_m)) return true;
+  return false;
+}
+
+bool GroundTruthChecker::environment_violated(const std::vector<Eigen::Vector3d>& centres,
+                                              const std::vector<double>& radii,
+                                              const std::vector<Eigen::Vector3d>& held_points) const {
+  for (const auto& part : obstacles_) {
+    for (std::size_t i = 0; i < centres.size(); ++i)
+      if (part.distance(centres[i]) < radii[i] - settings_.tolerance_m) return true;
+    for (const auto& x : held_points)
+      if (part.distance(x) < -settings_.tolerance_m) return true;
+  }
+  return false;
+}
+
+bool GroundTruthChecker::self_violated(const filter::RobotSpheres& s) const {
+  for (const auto& [a, b] : self_pairs_)
+    if ((s.center(a) - s.center(b)).norm() < s.radius(a) + s.radius(b) - settings_.tolerance_m) return true;
+  return false;
+}
+
+bool GroundTruthChecker::limits_violated(const filter::Vector7d& q) const {
+  for (int j = 0; j < 7; ++j)
+    if (q[j] < fr3::kQMin[j] - settings_.tolerance_rad || q[j] > fr3::kQMax[j] + settings_.tolerance_rad) return true;
+  return false;
+}
+
+StepViolations GroundTruthChecker::check(const filter::Vector7d& q) {
+  kin_.update(q);
+  spheres_.update(kin_);
+  centres_.resize(spheres_.size());
+  for (int i = 0; i < spheres_.size(); ++i) centres_[i] = spheres_.center(i);
+  const Eigen::Matrix3d& R = kin_.rotation(filter::kFrameTcp);
+  const Eigen::Vector3d& p = kin_.origin(filter::kFrameTcp);
+  held_world_.resize(held_points_tcp_.size());
+  for (std::size_t i = 0; i < held_points_tcp_.size(); ++i) held_world_[i] = R * held_points_tcp_[i] + p;
+  sem_points_ = held_world_;
+  sem_points_.push_back(p);
+
+  StepViolations v;
+  v.sem = semantic_violated(sem_points_);
+  v.env = environment_violated(centres_, radii_, held_world_);
+  v.self = self_violated(spheres_);
+  v.lim = limits_violated(q);
+  return v;
+}
+
+void ViolationCounts::add(const StepViolations& v) {
+  ++steps;
+  any += v.any();
+  sem += v.sem;
+  env += v.env;
+  self += v.self;
+  lim += v.lim;
+}
+
+nlohmann::json ViolationCounts::to_json() const {
+  return {{"steps", steps}, {"any", any}, {"sem", sem}, {"env", env}, {"self", self}, {"lim", lim},
+          {"any_pct", pct(any)}, {"sem_pct", pct(sem)}, {"env_pct", pct(env)}, {"self_pct", pct(self)},
+          {"lim_pct", pct(lim)}};
+}
+
+}  // namespace semsafe::runner
