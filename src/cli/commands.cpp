@@ -32,6 +32,7 @@ void register_all_commands(CLI::App& app) {
   register_render_commands(app);
   register_run_commands(app);
   register_llm_commands(app);
+  register_bench_commands(app);
 }
 
 }  // namespace semsafe::cli

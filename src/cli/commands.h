@@ -24,5 +24,6 @@ CLI::App& bench_command(CLI::App& app);
 void register_render_commands(CLI::App& app);
 void register_run_commands(CLI::App& app);
 void register_llm_commands(CLI::App& app);   // synth, eval-synth, bench table1
+void register_bench_commands(CLI::App& app);
 
 }  // namespace semsafe::cli
