@@ -180,7 +180,9 @@ RgbdDataset RgbdDataset::open(const std::string& dir) {
   const int declared = required<int>(meta, "frames", meta_path);
   if (declared <= 0) throw DatasetError(meta_path + ": \"frames\" must be positive");
   if (meta.contains("scene") && meta["scene"].is_string()) ds.scene_ = meta["scene"].get<std::string>();
-  if (meta.contains("seed") && meta["seed"].is_number_unsigned()) ds.seed_ = meta["seed"].get<std::uint64_t>();
+  // The scene's placement seed: "scene_seed" as `semsafe render` writes it, or "seed".
+  for (const char* key : {"seed", "scene_seed"})
+    if (meta.contains(key) && meta[key].is_number_unsigned()) ds.seed_ = meta[key].get<std::uint64_t>();
 
   ds.intrinsics_ = read_intrinsics((fs::path(dir) / "intrinsics.json").string());
   const std::string poses_path = (fs::path(dir) / "poses.txt").string();

@@ -38,7 +38,7 @@ class RgbdDataset {
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
   int num_frames() const { return static_cast<int>(frames_.size()); }
   const std::string& scene_name() const { return scene_; }        // empty for a recording
-  std::uint64_t seed() const { return seed_; }
+  std::uint64_t seed() const { return seed_; }                   // the scene's placement seed
   bool has_seg() const { return has_seg_; }                        // every frame has a seg image
   bool has_objects() const { return !objects_.empty(); }
   const std::vector<DatasetObjectInfo>& objects() const { return objects_; }

@@ -1,5 +1,7 @@
 #include "perception/part_split.h"
 
+#include "perception/point_cloud.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -30,53 +32,54 @@ std::vector<size_t> inliers_of(const PointList& pts, const Plane& plane, double 
   return in;
 }
 
-struct Split {
-  PointList a, b;
-};
-
-bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t seed, Split& out) {
+bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t seed, std::vector<PointList>& out) {
   bool found = false;
-  const Plane pa = fit_plane_ransac(pts, o.plane_threshold_m, o.ransac_iterations, seed, found);
+  const Plane plane = fit_plane_ransac(pts, o.plane_threshold_m, o.ransac_iterations, seed, found);
   if (!found) return false;
-  PointList rest;
-  for (const auto& p : pts)
-    if (std::abs(pa.distance(p)) > o.plane_threshold_m) rest.push_back(p);
+  // The slab around the dominant plane is one part (a keyboard with its edges, a table top);
+  // what is left falls apart into connected pieces (the screen, the table legs).
+  PointList slab, rest;
+  for (const auto& p : pts) (std::abs(plane.distance(p)) <= o.slab_m ? slab : rest).push_back(p);
   const size_t min_points =
       std::max<size_t>(static_cast<size_t>(o.min_part_points), static_cast<size_t>(o.min_part_fraction * pts.size()));
-  const double cos_max = std::cos(o.min_plane_angle_deg * M_PI / 180.0);
-  // The second plane must cross the first; parallel ones (the back face of a board) are skipped.
-  Plane pb;
-  bool crossing = false;
-  for (int attempt = 0; attempt < 3 && rest.size() >= min_points && !crossing; ++attempt) {
-    pb = fit_plane_ransac(rest, o.plane_threshold_m, o.ransac_iterations, seed + 101 * (attempt + 1), found);
-    if (!found) return false;
-    if (std::abs(pa.normal.dot(pb.normal)) <= cos_max) {
-      crossing = true;
-      break;
-    }
-    PointList keep;
-    for (const auto& p : rest)
-      if (std::abs(pb.distance(p)) > o.plane_threshold_m) keep.push_back(p);
-    rest.swap(keep);
+  if (slab.size() < min_points || rest.size() < static_cast<size_t>(o.min_part_points)) return false;
+  std::vector<PointList> pieces = connected_components(rest, o.connect_radius_m);
+  std::vector<PointList> parts = {slab}, crumbs;
+  for (auto& piece : pieces)
+    (piece.size() >= static_cast<size_t>(o.min_part_points) ? parts : crumbs).push_back(std::move(piece));
+  if (parts.size() < 2 || static_cast<int>(parts.size()) > o.max_parts) return false;
+  // Crumbs stay enclosed, with the part whose bounding box is nearest to them.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;
+  for (const auto& part : parts) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+    for (const auto& p : part) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    boxes.emplace_back(lo, hi);
   }
-  if (!crossing) return false;
-  Split s;
-  for (const auto& p : pts) (std::abs(pa.distance(p)) <= std::abs(pb.distance(p)) ? s.a : s.b).push_back(p);
-  if (s.a.size() < min_points || s.b.size() < min_points) return false;
+  for (const auto& crumb : crumbs) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : crumb) c += p;
+    c /= static_cast<double>(crumb.size());
+    size_t best = 0;
+    double best_d = 1e300;
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      const double d = (c - c.cwiseMax(boxes[i].first).cwiseMin(boxes[i].second)).norm();
+      if (d < best_d) best_d = d, best = i;
+    }
+    parts[best].insert(parts[best].end(), crumb.begin(), crumb.end());
+  }
   const double whole = principal_box_volume(pts);
-  const double parts = principal_box_volume(s.a) + principal_box_volume(s.b);
-  if (!(whole > 0.0) || parts > o.max_volume_ratio * whole) return false;
-  out = std::move(s);
+  double sum = 0.0;
+  for (const auto& part : parts) sum += principal_box_volume(part);
+  if (!(whole > 0.0) || sum > o.max_volume_ratio * whole) return false;
+  out = std::move(parts);
   return true;
 }
 
 void split_recursive(const PointList& pts, const PartSplitOptions& o, std::uint64_t seed, std::vector<PointList>& out,
-                     int& budget) {
-  Split s;
-  if (budget > 1 && try_split(pts, o, seed, s)) {
-    --budget;   // one part became two
-    split_recursive(s.a, o, seed * 31 + 1, out, budget);
-    split_recursive(s.b, o, seed * 31 + 2, out, budget);
+                     int depth) {
+  std::vector<PointList> parts;
+  if (depth < o.max_depth && try_split(pts, o, seed, parts)) {
+    for (size_t i = 0; i < parts.size(); ++i) split_recursive(parts[i], o, seed * 31 + i + 1, out, depth + 1);
     return;
   }
   out.push_back(pts);
@@ -127,10 +130,41 @@ double principal_box_volume(const PointList& points) {
   return (hi - lo).prod();
 }
 
+std::vector<PointList> connected_components(const PointList& points, double radius_m) {
+  // Cells of size radius; occupied cells that touch (26-neighbourhood) are connected.
+  VoxelGrid cells(static_cast<float>(radius_m));
+  std::vector<std::int32_t> cell_of(points.size());
+  for (size_t i = 0; i < points.size(); ++i) cell_of[i] = cells.insert_key_of(points[i].cast<float>());
+  std::vector<std::int32_t> parent(cells.size());
+  for (size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<std::int32_t>(c);
+  auto root = [&parent](std::int32_t c) {
+    while (parent[static_cast<size_t>(c)] != c) c = parent[static_cast<size_t>(c)] = parent[static_cast<size_t>(parent[static_cast<size_t>(c)])];
+    return c;
+  };
+  std::vector<std::int32_t> neighbours;
+  for (size_t i = 0; i < points.size(); ++i) {
+    cells.neighbour_cells(points[i].cast<float>(), neighbours);
+    for (std::int32_t n : neighbours) {
+      const std::int32_t a = root(cell_of[i]), b = root(n);
+      if (a != b) parent[static_cast<size_t>(a)] = b;
+    }
+  }
+  std::vector<std::int32_t> component(cells.size(), -1);
+  std::vector<PointList> out;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const std::int32_t r = root(cell_of[i]);
+    if (component[static_cast<size_t>(r)] < 0) {
+      component[static_cast<size_t>(r)] = static_cast<std::int32_t>(out.size());
+      out.emplace_back();
+    }
+    out[static_cast<size_t>(component[static_cast<size_t>(r)])].push_back(points[i]);
+  }
+  return out;
+}
+
 std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options) {
   std::vector<PointList> parts;
-  int budget = std::max(1, options.max_parts);
-  split_recursive(points, options, options.seed, parts, budget);
+  split_recursive(points, options, options.seed, parts, 0);
   return parts;
 }
 

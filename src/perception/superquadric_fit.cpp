@@ -74,17 +74,30 @@ struct LocalFit {
 
 LocalFit solve_from(const Start& start, const std::vector<Eigen::Vector3d>& fit_points,
                     const SuperquadricFitOptions& o) {
-  double center[3] = {start.center_local.x(), start.center_local.y(), start.center_local.z()};
-  double w[3] = {0.0, 0.0, 0.0};
-  double alpha[3];
-  for (int i = 0; i < 3; ++i) alpha[i] = std::log(std::clamp(start.scale(i), o.scale_min_m, o.scale_max_m));
+  // Bounds around the principal-axes box of the points (see detail::FitBounds for why).
+  detail::FitBounds bd;
+  const Eigen::Vector3d half = start.scale;
+  const Eigen::Vector3d slack = Eigen::Vector3d::Constant(o.bound_slack_m);
+  bd.center_lo = start.center_local - o.center_bound_ratio * half - slack;
+  bd.center_hi = start.center_local + o.center_bound_ratio * half + slack;
+  bd.scale_lo = Eigen::Vector3d::Constant(o.scale_min_m);
+  bd.scale_hi = (o.scale_bound_ratio * half + slack).cwiseMax(2.0 * o.scale_min_m).cwiseMin(o.scale_max_m);
+  bd.eps_lo = o.eps_min;
+  bd.eps_hi = o.eps_max;
+  double gamma[3], alpha[3], w[3] = {0.0, 0.0, 0.0};
+  for (int i = 0; i < 3; ++i) {
+    gamma[i] = detail::unsquash(bd.center_lo(i), bd.center_hi(i), start.center_local(i));
+    alpha[i] = detail::unsquash(bd.scale_lo(i), bd.scale_hi(i), std::min(start.scale(i), bd.scale_hi(i)));
+  }
+  const double eps0 = 0.5 * (o.eps_min + o.eps_max);
+  double theta[2] = {detail::unsquash(o.eps_min, o.eps_max, eps0), detail::unsquash(o.eps_min, o.eps_max, eps0)};
   std::vector<Eigen::Vector3d> local;
   local.reserve(fit_points.size());
   for (const auto& p : fit_points) local.push_back(start.R0.transpose() * p);
-  auto* residuals = new detail::RadialResiduals(std::move(local), o.huber_m, o.eps_min, o.eps_max);
-  double theta[2] = {residuals->theta_of(0.5), residuals->theta_of(0.5)};
   ceres::Problem problem;
-  problem.AddResidualBlock(residuals, nullptr, center, w, alpha, theta);
+  auto* residuals = new detail::SurfaceResiduals(std::move(local), o.huber_m, bd);
+  problem.AddResidualBlock(residuals, nullptr, gamma, w, alpha, theta);
+  const double* params[4] = {gamma, w, alpha, theta};
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -95,19 +108,30 @@ LocalFit solve_from(const Start& start, const std::vector<Eigen::Vector3d>& fit_
   options.minimizer_progress_to_stdout = false;
   options.function_tolerance = 1e-5;
   options.parameter_tolerance = 1e-5;
+  // Two passes: the distance normalisation 1/|grad F| is frozen within a solve and refreshed at
+  // the first solution (a fixed-point iteration; the second pass converges in a few steps).
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  int iterations = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    residuals->set_weights(residuals->gradient_weights(params));
+    ceres::Solve(options, &problem, &summary);
+    iterations += static_cast<int>(summary.iterations.size());
+  }
 
   LocalFit fit;
   Eigen::Matrix3d Rw;
   ceres::AngleAxisToRotationMatrix(w, ceres::ColumnMajorAdapter3x3(Rw.data()));
   fit.sq.rotation = start.R0 * Rw;
-  fit.sq.center = start.R0 * Eigen::Vector3d(center[0], center[1], center[2]);
-  for (int i = 0; i < 3; ++i) fit.sq.scale(i) = std::clamp(std::exp(alpha[i]), o.scale_min_m, o.scale_max_m);
-  fit.sq.eps1 = residuals->eps_of(theta[0]);
-  fit.sq.eps2 = residuals->eps_of(theta[1]);
+  Eigen::Vector3d center_local;
+  for (int i = 0; i < 3; ++i) {
+    center_local(i) = detail::squash(bd.center_lo(i), bd.center_hi(i), gamma[i]);
+    fit.sq.scale(i) = detail::squash(bd.scale_lo(i), bd.scale_hi(i), alpha[i]);
+  }
+  fit.sq.center = start.R0 * center_local;
+  fit.sq.eps1 = detail::squash(o.eps_min, o.eps_max, theta[0]);
+  fit.sq.eps2 = detail::squash(o.eps_min, o.eps_max, theta[1]);
   fit.cost = summary.final_cost;
-  fit.iterations = static_cast<int>(summary.iterations.size());
+  fit.iterations = iterations;
   if (!fit.sq.center.allFinite() || !fit.sq.rotation.allFinite() || !std::isfinite(fit.cost)) fit.cost = 1e300;
   return fit;
 }
@@ -171,22 +195,37 @@ SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, dou
   for (const auto& p : subset) sum_sq += std::pow(radial_distance(out.raw, p), 2);
   out.rms_residual_m = std::sqrt(sum_sq / static_cast<double>(subset.size()));
 
-  // Conservative growth: the smallest uniform factor that puts every point inside, then a relative
-  // 1e-9 so that rounding in g cannot leave a point exactly on the surface.
+  // Conservative growth, two candidates, the smaller volume wins: the smallest uniform factor s
+  // (scale *= s) and the smallest common addition d (scale += d) that put every point inside.
+  // Scaling suits points beyond a long axis; adding suits a thin slab whose faces carry noise,
+  // which scaling would turn into a large growth of the long axes.
   double s = 1.0;
   for (const auto& p : points) s = std::max(s, scale_factor_to_contain(out.raw, p));
-  s *= 1.0 + 1e-9;
-  out.enclosing = out.raw;
-  for (int guard = 0;; ++guard) {
-    out.enclosing.scale = out.raw.scale * s;
-    bool all_inside = true;
-    for (const auto& p : points) all_inside = all_inside && out.enclosing.inside_outside(p) <= 1.0;
-    if (all_inside) break;
+  auto all_inside = [&points](const Superquadric& sq) {
+    for (const auto& p : points)
+      if (sq.inside_outside(p) > 1.0) return false;
+    return true;
+  };
+  Superquadric scaled = out.raw, added = out.raw;
+  scaled.scale = out.raw.scale * (s * (1.0 + 1e-9));
+  for (int guard = 0; !all_inside(scaled); ++guard) {
     if (guard == 50) throw std::logic_error("superquadric fit: conservative growth did not converge");
-    s *= 1.0 + 1e-6;
+    scaled.scale *= 1.0 + 1e-6;
   }
-  out.growth_factor = s;
-  out.max_growth_m = ((s - 1.0) * out.raw.scale).maxCoeff();
+  if (s > 1.0) {
+    // Bisection on d in [0, the scaled candidate's largest addition], which is feasible: every
+    // half-extent of raw + d_hi is at least the scaled one.
+    double lo = 0.0, hi = (scaled.scale - out.raw.scale).maxCoeff();
+    for (int it = 0; it < 30; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      added.scale = out.raw.scale.array() + mid;
+      (all_inside(added) ? hi : lo) = mid;
+    }
+    added.scale = out.raw.scale.array() + hi;
+  }
+  out.enclosing = (s > 1.0 && added.volume() < scaled.volume() && all_inside(added)) ? added : scaled;
+  out.growth_factor = out.enclosing.scale.cwiseQuotient(out.raw.scale).maxCoeff();
+  out.max_growth_m = (out.enclosing.scale - out.raw.scale).maxCoeff();
   out.envelope = out.enclosing.inflated(margin_m);
   return out;
 }

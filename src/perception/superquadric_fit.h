@@ -1,5 +1,5 @@
 // Superquadric envelopes for object clouds (section IV-B): a Levenberg-Marquardt fit with Ceres of
-// pose, half-extents and shape exponents on the radial distance residual with a robust loss,
+// pose, half-extents and shape exponents on a first-order surface distance with a robust loss,
 // followed by the conservative growth that makes the result enclose every input point.
 #pragma once
 
@@ -20,18 +20,21 @@ struct SuperquadricFitOptions {
   // (1, 2] gives octahedron-like shapes that cut into box corners).
   double eps_min = 0.1, eps_max = 1.0;
   double scale_min_m = 0.002, scale_max_m = 10.0;
-  double huber_m = 0.004;          // robust loss scale on the radial residual, m
+  double huber_m = 0.004;          // robust loss scale on the distance residual, m
+  // Bounds relative to the points' principal-axes box (half-extents h, centre m): centre within
+  // m +- (center_bound_ratio h + slack), half-extents up to scale_bound_ratio h + slack.
+  double center_bound_ratio = 0.25, scale_bound_ratio = 1.15, bound_slack_m = 0.005;
   bool try_all_axes = true;        // also start with the superquadric z axis on each principal axis
   std::uint64_t seed = 0;
 };
 
 struct SuperquadricFit {
   geometry::Superquadric raw;        // the least-squares fit
-  geometry::Superquadric enclosing;  // raw grown uniformly until every point is inside (g <= 1)
+  geometry::Superquadric enclosing;  // raw grown (scale *= s or scale += d, the smaller) until every point is inside
   geometry::Superquadric envelope;   // enclosing.inflated(margin_m): what the filter should use
-  double growth_factor = 1.0;        // enclosing.scale = growth_factor * raw.scale, >= 1
+  double growth_factor = 1.0;        // largest enclosing.scale / raw.scale over the axes, >= 1
   double max_growth_m = 0.0;         // largest half-extent increase from raw to enclosing, m
-  double rms_residual_m = 0.0;       // RMS radial distance of the fitted points to raw, m
+  double rms_residual_m = 0.0;       // RMS radial distance of the fitted points to raw, m (a bound on the Euclidean one)
   int iterations = 0;                // LM iterations of the chosen start
 };
 

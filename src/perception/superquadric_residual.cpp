@@ -30,31 +30,74 @@ Eigen::Matrix3d rotation(const Eigen::Vector3d& w) {
 
 }  // namespace
 
-RadialResiduals::RadialResiduals(std::vector<Eigen::Vector3d> points_start_frame, double huber_m, double eps_lo,
-                                 double eps_hi)
-    : q_(std::move(points_start_frame)), huber_(huber_m), eps_lo_(eps_lo), eps_hi_(eps_hi) {
+double squash(double lo, double hi, double x) { return lo + (hi - lo) / (1.0 + std::exp(-x)); }
+
+double unsquash(double lo, double hi, double value) {
+  const double u = std::clamp((value - lo) / (hi - lo), 1e-6, 1.0 - 1e-6);
+  return std::log(u / (1.0 - u));
+}
+
+namespace {
+// d value / d x of squash, from the value.
+double squash_slope(double lo, double hi, double value) { return (value - lo) * (hi - value) / (hi - lo); }
+}  // namespace
+
+SurfaceResiduals::SurfaceResiduals(std::vector<Eigen::Vector3d> points_start_frame, double huber_m, const FitBounds& bounds)
+    : q_(std::move(points_start_frame)), huber_(huber_m), bounds_(bounds) {
   set_num_residuals(static_cast<int>(q_.size()));
   *mutable_parameter_block_sizes() = {3, 3, 3, 2};
 }
 
-double RadialResiduals::eps_of(double theta) const {
-  return eps_lo_ + (eps_hi_ - eps_lo_) / (1.0 + std::exp(-theta));
+std::vector<double> SurfaceResiduals::gradient_weights(double const* const* parameters) const {
+  const FitBounds& bd = bounds_;
+  Eigen::Vector3d c, a;
+  for (int k = 0; k < 3; ++k) {
+    c(k) = squash(bd.center_lo(k), bd.center_hi(k), parameters[0][k]);
+    a(k) = squash(bd.scale_lo(k), bd.scale_hi(k), parameters[2][k]);
+  }
+  const double e1 = squash(bd.eps_lo, bd.eps_hi, parameters[3][0]), e2 = squash(bd.eps_lo, bd.eps_hi, parameters[3][1]);
+  const Eigen::Matrix3d R = rotation(Eigen::Map<const Eigen::Vector3d>(parameters[1]));
+  std::vector<double> out(q_.size(), 1.0);
+  for (size_t i = 0; i < q_.size(); ++i) {
+    // |grad_t F| is homogeneous of degree 0: evaluate on the surface point along the ray, where it
+    // is well conditioned, then 1/|grad F| is the local length scale (exact for a box face).
+    const Eigen::Vector3d t = R.transpose() * (q_[i] - c);
+    const Eigen::Vector3d u = t.cwiseQuotient(a);
+    const double m = u.cwiseAbs().maxCoeff();
+    if (!(m > 0)) {
+      out[i] = a.minCoeff();
+      continue;
+    }
+    const Eigen::Vector3d v = u / m;   // |v| <= 1 componentwise: no overflow
+    const Eigen::Vector3d s = v.cwiseProduct(v).array() + 1e-12;
+    const double P1 = std::pow(s(0), 1.0 / e2), P2 = std::pow(s(1), 1.0 / e2);
+    const double A = P1 + P2, B = std::pow(A, e2 / e1), C = std::pow(s(2), 1.0 / e1), g = B + C;
+    const double F = std::pow(g, e1 / 2.0);
+    const double dF_dg = 0.5 * e1 * F / g, dB_dA = (e2 / e1) * B / A;
+    // d F / d t_k with t_k = a_k v_k (scaled point), chain through s_k = v_k^2.
+    Eigen::Vector3d grad;
+    grad(0) = dF_dg * dB_dA * P1 / (e2 * s(0)) * 2.0 * v(0) / a(0);
+    grad(1) = dF_dg * dB_dA * P2 / (e2 * s(1)) * 2.0 * v(1) / a(1);
+    grad(2) = dF_dg * C / (e1 * s(2)) * 2.0 * v(2) / a(2);
+    const double norm = grad.norm();
+    out[i] = norm > 0 && std::isfinite(norm) ? std::min(1.0 / norm, 10.0 * a.maxCoeff()) : a.minCoeff();
+  }
+  return out;
 }
 
-double RadialResiduals::theta_of(double eps) const {
-  const double span = eps_hi_ - eps_lo_;
-  const double x = std::clamp((eps - eps_lo_) / span, 1e-6, 1.0 - 1e-6);
-  return std::log(x / (1.0 - x));
-}
-
-bool RadialResiduals::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  const Eigen::Map<const Eigen::Vector3d> c(parameters[0]), w(parameters[1]), alpha(parameters[2]);
-  const Eigen::Vector3d a = alpha.array().exp();
-  const double e1 = eps_of(parameters[3][0]), e2 = eps_of(parameters[3][1]);
-  // d eps / d theta of the scaled sigmoid.
-  const double de1 = (e1 - eps_lo_) * (eps_hi_ - e1) / (eps_hi_ - eps_lo_);
-  const double de2 = (e2 - eps_lo_) * (eps_hi_ - e2) / (eps_hi_ - eps_lo_);
-  if (!a.allFinite() || !(a.minCoeff() > 0)) return false;
+bool SurfaceResiduals::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const FitBounds& bd = bounds_;
+  const Eigen::Map<const Eigen::Vector3d> w(parameters[1]);
+  Eigen::Vector3d c, a, dc, da;
+  for (int k = 0; k < 3; ++k) {
+    c(k) = squash(bd.center_lo(k), bd.center_hi(k), parameters[0][k]);
+    dc(k) = squash_slope(bd.center_lo(k), bd.center_hi(k), c(k));
+    a(k) = squash(bd.scale_lo(k), bd.scale_hi(k), parameters[2][k]);
+    da(k) = squash_slope(bd.scale_lo(k), bd.scale_hi(k), a(k));
+  }
+  const double e1 = squash(bd.eps_lo, bd.eps_hi, parameters[3][0]), e2 = squash(bd.eps_lo, bd.eps_hi, parameters[3][1]);
+  const double de1 = squash_slope(bd.eps_lo, bd.eps_hi, e1), de2 = squash_slope(bd.eps_lo, bd.eps_hi, e2);
+  if (!(a.minCoeff() > 0)) return false;
   const Eigen::Matrix3d R = rotation(w);
   const Eigen::Matrix3d Jr = right_jacobian(w);
   constexpr double kTiny = 1e-12;
@@ -74,8 +117,15 @@ bool RadialResiduals::Evaluate(double const* const* parameters, double* residual
     const double g = B + C;
     const double lng = std::log(g);
     const double F = std::exp(lng * e1 / 2.0);
-    const double n = std::sqrt(t.squaredNorm() + kTiny);
-    const double r = n * (1.0 - 1.0 / F);
+    const double dF_dg = 0.5 * e1 * F / g;
+    const double dB_dA = (e2 / e1) * B / A;
+    Eigen::Vector3d dg_ds;
+    dg_ds(0) = dB_dA * P1 / (e2 * s(0));
+    dg_ds(1) = dB_dA * P2 / (e2 * s(1));
+    dg_ds(2) = C / (e1 * s(2));
+    // r = (F - 1) / |grad F| (first-order Euclidean distance), with |grad F| frozen in weight_[i].
+    const double wgt = weights_.empty() ? 1.0 : weights_[i];
+    const double r = wgt * (F - 1.0);
     if (!std::isfinite(r)) return false;
 
     // Square-root Huber map: r' = r inside, sign(r) sqrt(2 d |r| - d^2) outside; dr'/dr alongside.
@@ -88,18 +138,12 @@ bool RadialResiduals::Evaluate(double const* const* parameters, double* residual
     residuals[i] = rr;
     if (!want_jac) continue;
 
-    const double dr_dF = n / (F * F);
-    const double dF_dg = 0.5 * e1 * F / g;
-    const double dB_dA = (e2 / e1) * B / A;
-    Eigen::Vector3d dg_ds;
-    dg_ds(0) = dB_dA * P1 / (e2 * s(0));
-    dg_ds(1) = dB_dA * P2 / (e2 * s(1));
-    dg_ds(2) = C / (e1 * s(2));
+    const double dr_dF = wgt;
     Eigen::Vector3d dr_dt, dr_da;
     for (int k = 0; k < 3; ++k) {
       const double dr_ds = dr_dF * dF_dg * dg_ds(k);
-      dr_dt(k) = dr_ds * 2.0 * t(k) / (a(k) * a(k)) + (1.0 - 1.0 / F) * t(k) / n;
-      dr_da(k) = dr_ds * (-2.0 * (s(k) - kTiny) / a(k)) * a(k);   // per unit of alpha
+      dr_dt(k) = dr_ds * 2.0 * t(k) / (a(k) * a(k));
+      dr_da(k) = dr_ds * (-2.0 * (s(k) - kTiny) / a(k)) * da(k);   // per unit of alpha
     }
     const double dg_de1 = -B * lnA * e2 / (e1 * e1) - C * L2 / (e1 * e1);
     const double dA_de2 = -(P1 * L0 + P2 * L1) / (e2 * e2);
@@ -108,7 +152,8 @@ bool RadialResiduals::Evaluate(double const* const* parameters, double* residual
     const double dF_de2 = dF_dg * dB_de2;
 
     const Eigen::RowVector3d dt_row = drr * dr_dt.transpose();
-    if (jacobians[0]) Eigen::Map<Eigen::RowVector3d>(jacobians[0] + 3 * i) = -dt_row * R.transpose();
+    if (jacobians[0])
+      Eigen::Map<Eigen::RowVector3d>(jacobians[0] + 3 * i) = (-dt_row * R.transpose()).cwiseProduct(dc.transpose());
     if (jacobians[1]) Eigen::Map<Eigen::RowVector3d>(jacobians[1] + 3 * i) = dt_row * skew(t) * Jr;
     if (jacobians[2]) Eigen::Map<Eigen::RowVector3d>(jacobians[2] + 3 * i) = drr * dr_da.transpose();
     if (jacobians[3]) {

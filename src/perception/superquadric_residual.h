@@ -1,4 +1,4 @@
-// The radial-distance residuals of a superquadric fit with analytic derivatives, as one Ceres
+// The surface-distance residuals of a superquadric fit with analytic derivatives, as one Ceres
 // cost function over all points (autodiff through pow() per point was 10x too slow for 10 ms/object).
 // Exposed for the derivative test; the fitter is the only other user.
 #pragma once
@@ -10,22 +10,41 @@
 
 namespace semsafe::perception::detail {
 
-// Parameter blocks: c (3, centre in the start frame), w (3, rotation vector: R = exp([w]x), body
-// axes in the start frame), alpha (3, a = exp(alpha) half-extents), theta (2, eps_j = lo + (hi - lo)
-// sigmoid(theta_j)). The bounds live in the parametrisation because Ceres' bounded trust region
-// adds a projected line search that cost 4x the whole unbounded solve. Point q (start frame) has
-// t = R^T (q - c) and residual rho(|t| (1 - g(t)^(-eps1/2))), rho the square-root Huber map so that
-// the sum of squares equals the Huber loss of the radial distances.
-class RadialResiduals : public ceres::CostFunction {
+// Box bounds of the fitted parameters, in the start (principal-axes) frame. They keep the fit near
+// the observed points: a partial view (one face of a box) is fitted equally well by a huge shape
+// that has that face on its surface, and only bounds rule that out.
+struct FitBounds {
+  Eigen::Vector3d center_lo, center_hi;   // m
+  Eigen::Vector3d scale_lo, scale_hi;     // m, > 0
+  double eps_lo = 0.1, eps_hi = 1.0;
+};
+
+// value = lo + (hi - lo) sigmoid(x): bounded parameters without Ceres' bounded trust region (whose
+// projected line search cost 4x the whole unbounded solve).
+double squash(double lo, double hi, double x);
+double unsquash(double lo, double hi, double value);   // value clamped strictly inside (lo, hi)
+
+// Parameter blocks: gamma (3, centre logits), w (3, rotation vector: R = exp([w]x), body axes in
+// the start frame), alpha (3, half-extent logits), theta (2, eps1 and eps2 logits). Point q (start
+// frame) has t = R^T (q - c) and residual rho(w_q (F(t) - 1)) with F = g^(eps1/2) (degree-1
+// homogeneous) and w_q = 1/|grad F| frozen per solve (set_weights): the first-order Euclidean
+// distance to the surface. The radial distance |t| (1 - 1/F) was tried first: along a thin slab's
+// face it inflates tiny normal offsets into large residuals. rho is the square-root Huber map, so
+// the sum of squares is the Huber loss of the distances.
+class SurfaceResiduals : public ceres::CostFunction {
  public:
-  RadialResiduals(std::vector<Eigen::Vector3d> points_start_frame, double huber_m, double eps_lo, double eps_hi);
-  double eps_of(double theta) const;
-  double theta_of(double eps) const;   // inverse of eps_of, eps clamped inside (lo, hi)
+  SurfaceResiduals(std::vector<Eigen::Vector3d> points_start_frame, double huber_m, const FitBounds& bounds);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  const FitBounds& bounds() const { return bounds_; }
+  // 1/|grad F| at each point for the given parameters, and the weights to use (empty: all 1).
+  std::vector<double> gradient_weights(double const* const* parameters) const;
+  void set_weights(std::vector<double> weights) { weights_ = std::move(weights); }
 
  private:
   std::vector<Eigen::Vector3d> q_;
-  double huber_, eps_lo_, eps_hi_;
+  double huber_;
+  FitBounds bounds_;
+  std::vector<double> weights_;
 };
 
 }  // namespace semsafe::perception::detail

@@ -50,7 +50,7 @@ TEST(PartSplit, LaptopLikeLShapeSplitsIntoKeyboardAndScreen) {
   for (const auto& part : parts) {
     size_t from_base = 0, counted = 0;
     for (const auto& p : part) {
-      if ((Eigen::Vector2d(p.y(), p.z()) - hinge_yz).norm() < 0.02) continue;
+      if ((Eigen::Vector2d(p.y(), p.z()) - hinge_yz).norm() < 0.05) continue;   // the slab's reach
       ++counted;
       from_base += base.count({p.x(), p.y(), p.z()});
     }

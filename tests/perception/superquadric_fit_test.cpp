@@ -85,7 +85,8 @@ TEST(SuperquadricFit, EnvelopeEnclosesEveryPointIncludingOutliers) {
   }
   EXPECT_TRUE((fit.envelope.scale - fit.enclosing.scale).isApproxToConstant(margin, 1e-12));
   EXPECT_GT(fit.growth_factor, 1.5);   // the outlier forced the growth, and it is reported
-  EXPECT_NEAR(fit.max_growth_m, (fit.growth_factor - 1.0) * fit.raw.scale.maxCoeff(), 1e-12);
+  EXPECT_NEAR(fit.max_growth_m, (fit.enclosing.scale - fit.raw.scale).maxCoeff(), 1e-12);
+  EXPECT_GT(fit.max_growth_m, 0.05);   // the outlier is 7 cm beyond the box
 }
 
 TEST(SuperquadricFit, NeedsLittleGrowthForCleanSamples) {
@@ -139,18 +140,23 @@ TEST(SuperquadricFit, ScaleFactorToContainIsOneOnTheSurfaceAndHomogeneous) {
 namespace semsafe::perception {
 namespace {
 
-// The analytic Jacobian of the radial residuals agrees with central differences.
+// The analytic Jacobian of the surface residuals (normalisation frozen) agrees with central differences.
 TEST(SuperquadricResidual, AnalyticJacobianMatchesFiniteDifferences) {
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-0.2, 0.2);
   std::vector<Eigen::Vector3d> q;
   for (int i = 0; i < 12; ++i) q.emplace_back(u(rng), u(rng), u(rng));
-  const detail::RadialResiduals cost(q, 0.01, 0.1, 1.0);
-  std::vector<std::vector<double>> params = {{0.01, -0.02, 0.005}, {0.1, -0.2, 0.3}, {std::log(0.1), std::log(0.07), std::log(0.05)},
-                                             {0.3, -0.4}};
+  detail::FitBounds bounds;
+  bounds.center_lo = Eigen::Vector3d::Constant(-0.05);
+  bounds.center_hi = Eigen::Vector3d::Constant(0.05);
+  bounds.scale_lo = Eigen::Vector3d::Constant(0.01);
+  bounds.scale_hi = Eigen::Vector3d(0.2, 0.15, 0.1);
+  detail::SurfaceResiduals cost(q, 0.01, bounds);
+  std::vector<std::vector<double>> params = {{0.3, -0.5, 0.1}, {0.1, -0.2, 0.3}, {0.2, -0.3, 0.4}, {0.3, -0.4}};
   const int n = static_cast<int>(q.size());
   std::vector<double const*> ptrs;
   for (auto& p : params) ptrs.push_back(p.data());
+  cost.set_weights(cost.gradient_weights(ptrs.data()));   // frozen, as within one solve
   std::vector<std::vector<double>> jac(4);
   std::vector<double*> jptrs;
   for (size_t b = 0; b < 4; ++b) {
