@@ -13,3 +13,12 @@ semsafe_gtest(perception_tests
     metrics_test.cpp
   DEPS semsafe_perception
   TIMEOUT 60)
+
+# End to end on rendered scenes (OSMesa): a separate executable so that the unit tests above do not
+# need the renderer.
+if(TARGET semsafe_perception_sim)
+  semsafe_gtest(perception_render_tests
+    SOURCES rendered_scene_test.cpp
+    DEPS semsafe_perception_sim semsafe_render
+    TIMEOUT 120)
+endif()

@@ -1,0 +1,145 @@
+// `semsafe map`: the perception stage. Renders a scene's RGB-D scan (or reads a recorded dataset),
+// builds the semantic object map with superquadric envelopes, and for simulated data scores it
+// against the scene's ground truth.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "core/io.h"
+#include "perception/map_io.h"
+#include "perception/metrics.h"
+#include "perception/pipeline.h"
+#include "perception/scene_truth.h"
+#include "render/dataset.h"
+#include "sim/scene.h"
+
+namespace semsafe::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MapOptions {
+  std::string scene, dataset, out;
+  int frames = 30, width = 640, height = 480, min_frames = 2;
+  std::uint64_t seed = 0;
+  bool noise = false, skip_bad_frames = false;
+  double margin_m = 0.02, voxel_m = 0.01;
+  double pose_noise_m = 0.003, pose_noise_deg = 0.2;   // with --noise: a few mm, a fraction of a degree
+};
+
+// Ground truth when the dataset is a simulation of a known scene: dataset.json names the scene and
+// objects.json lists its instances. A recording has neither, and gets no metrics.
+bool load_truth(const perception::RgbdDataset& ds, sim::SceneDescription& scene, std::string& why_not) {
+  if (ds.scene_name().empty() || !ds.has_objects()) {
+    why_not = "the dataset names no simulated scene with objects.json (a recording): metrics omitted";
+    return false;
+  }
+  try {
+    scene = sim::load_scene(ds.scene_name(), ds.seed());
+  } catch (const std::exception& e) {
+    why_not = std::string("ground truth unavailable (") + e.what() + "): metrics omitted";
+    return false;
+  }
+  return true;
+}
+
+int run_map(const MapOptions& o) {
+  if (o.scene.empty() == o.dataset.empty()) throw std::invalid_argument("give exactly one of --scene and --dataset");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string dataset_dir = o.dataset;
+  if (!o.scene.empty()) {
+    const sim::SceneDescription scene = sim::load_scene(o.scene, o.seed);
+    render::RenderSettings rs;
+    rs.width = o.width;
+    rs.height = o.height;
+    rs.frames = o.frames;
+    rs.seed = o.seed;
+    rs.depth_noise = o.noise;
+    rs.pose_noise_m = o.noise ? o.pose_noise_m : 0.0;
+    rs.pose_noise_deg = o.noise ? o.pose_noise_deg : 0.0;
+    dataset_dir = (fs::path(o.out) / "dataset").string();
+    const auto summary = render::render_dataset(scene, rs, dataset_dir);
+    std::printf("map: rendered %s: %d frames (%dx%d%s) in %.2f s -> %s\n", scene.name.c_str(), summary.frames, o.width,
+                o.height, o.noise ? ", depth and pose noise" : "", summary.seconds, dataset_dir.c_str());
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const perception::RgbdDataset ds = perception::RgbdDataset::open(dataset_dir);
+  const perception::DatasetInputs inputs = perception::default_inputs(ds);
+  perception::PipelineOptions po;
+  po.mapper.voxel_m = static_cast<float>(o.voxel_m);
+  po.mapper.min_supporting_frames = o.min_frames;
+  po.envelopes.margin_m = o.margin_m;
+  po.skip_bad_frames = o.skip_bad_frames;
+  const perception::MapResult map = perception::map_dataset(ds, *inputs.segmenter, *inputs.labeller, po);
+  const double map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+
+  const nlohmann::json source = {{"dataset", dataset_dir}, {"segmentation", inputs.description},
+                                 {"margin_m", o.margin_m}, {"voxel_m", o.voxel_m}};
+  perception::save_map(map, o.out, source);
+  std::printf("map: %d frames, %zu objects (%s) in %.2f s -> %s/map.json\n", map.frames, map.objects.size(),
+              inputs.description.c_str(), map_s, o.out.c_str());
+  for (const auto& obj : map.objects)
+    std::printf("  object %d \"%s\" (confidence %.2f): %d frames, %zu points, %zu envelope part(s), growth %.3f\n", obj.id,
+                obj.label.c_str(), obj.confidence, obj.supporting_frames, obj.cloud.size(), obj.envelope.size(),
+                obj.envelope_stats.max_growth_factor);
+  for (const auto& w : map.warnings) std::printf("  warning: %s\n", w.c_str());
+
+  sim::SceneDescription scene;
+  std::string why_not;
+  if (!load_truth(ds, scene, why_not)) {
+    std::printf("map: %s\n", why_not.c_str());
+    return 0;
+  }
+  const auto truth = perception::truth_from_scene(scene);
+  const perception::MapMetrics metrics = perception::evaluate_map(map, truth);
+  nlohmann::json doc = perception::metrics_to_json(metrics);
+  doc["scene"] = scene.name;
+  doc["scene_seed"] = scene.seed;
+  doc["frames"] = map.frames;
+  doc["margin_m"] = o.margin_m;
+  doc["seconds"] = {{"map_and_envelopes", map_s},
+                    {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+  doc["warnings"] = map.warnings;
+  core::write_file_atomic((fs::path(o.out) / "metrics.json").string(), doc.dump(1) + "\n");
+  for (const auto& m : metrics.objects) {
+    if (!m.found) {
+      std::printf("  %-16s \"%s\": MISSED\n", m.name.c_str(), m.label.c_str());
+      continue;
+    }
+    std::printf("  %-16s \"%s\": label %s, coverage %.1f%%, tightness %.2f, centroid error %.3f m\n", m.name.c_str(),
+                m.label.c_str(), m.label_correct ? "correct" : ("WRONG (" + m.map_label + ")").c_str(), 100.0 * m.coverage,
+                m.tightness, m.centroid_error_m);
+  }
+  for (const auto& s : metrics.spurious)
+    std::printf("  spurious object %d \"%s\" (%zu points)\n", s.map_id, s.label.c_str(), s.points);
+  std::printf("map: metrics -> %s/metrics.json\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_map_commands(CLI::App& app) {
+  auto opt = std::make_shared<MapOptions>();
+  auto* cmd = app.add_subcommand("map", "Build the semantic object map with superquadric envelopes (perception)");
+  auto* scene = cmd->add_option("--scene", opt->scene, "Scene to render and map (scenes/<name>.json or a path)");
+  auto* dataset = cmd->add_option("--dataset", opt->dataset, "Recorded or rendered dataset folder to map");
+  scene->excludes(dataset);
+  cmd->add_option("--out", opt->out, "Output folder: map.json, clouds/, metrics.json (and dataset/ for --scene)")->required();
+  cmd->add_option("--frames", opt->frames, "Frames to render (--scene)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", opt->seed, "Placement and noise seed (--scene; 0 = nominal layout)");
+  cmd->add_flag("--noise", opt->noise, "Render with depth noise and camera-pose noise (--scene)");
+  cmd->add_option("--width", opt->width, "Rendered image width (--scene)")->check(CLI::Range(16, 1280));
+  cmd->add_option("--height", opt->height, "Rendered image height (--scene)")->check(CLI::Range(16, 960));
+  cmd->add_option("--margin", opt->margin_m, "Envelope margin added to every half-extent, m")->check(CLI::Range(0.0, 0.5));
+  cmd->add_option("--voxel", opt->voxel_m, "Fused cloud voxel size, m")->check(CLI::Range(0.002, 0.1));
+  cmd->add_option("--min-frames", opt->min_frames, "Objects seen in fewer frames are left out (with a warning)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_flag("--skip-bad-frames", opt->skip_bad_frames, "Skip unreadable frames with a warning instead of stopping");
+  cmd->callback([opt] { run_guarded("map", [opt] { return run_map(*opt); }); });
+}
+
+}  // namespace semsafe::cli
