@@ -33,6 +33,7 @@ void register_all_commands(CLI::App& app) {
   register_run_commands(app);
   register_llm_commands(app);
   register_bench_commands(app);
+  register_map_commands(app);
 }
 
 }  // namespace semsafe::cli

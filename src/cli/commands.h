@@ -25,5 +25,6 @@ void register_render_commands(CLI::App& app);
 void register_run_commands(CLI::App& app);
 void register_llm_commands(CLI::App& app);   // synth, eval-synth, bench table1
 void register_bench_commands(CLI::App& app);
+void register_map_commands(CLI::App& app);     // map (perception)
 
 }  // namespace semsafe::cli

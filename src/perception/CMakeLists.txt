@@ -28,12 +28,3 @@ target_include_directories(semsafe_perception SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 semsafe_library(semsafe_perception_sim
   SOURCES scene_truth.cpp
   DEPS semsafe_perception semsafe_sim)
-
-# `semsafe map` lives in src/cli/cmd_map.cpp, which the CLI compiles with all of src/cli/*.cpp; link
-# perception (and the renderer it drives) into the CLI once src/cli has defined it.
-function(semsafe_link_perception_into_cli)
-  if(TARGET semsafe AND EXISTS ${PROJECT_SOURCE_DIR}/src/cli/cmd_map.cpp)
-    target_link_libraries(semsafe PRIVATE semsafe_perception_sim semsafe_render)
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL semsafe_link_perception_into_cli)
