@@ -135,6 +135,10 @@ void MapBuilder::add_frame(const RgbdFrame& frame, const CameraIntrinsics& k, co
     s.lifted.clear();
     backproject_segment(frame.depth_m, seg, k, frame.T_world_cam, opts, s.lifted);
     voxel_downsample(s.lifted, cfg.voxel_m, s.downsample_grid, obs.points);
+    // Optionally isolated voxels first (cheap, but a balloon string is mostly isolated voxels), then
+    // the statistical filter; it runs again on each fused object in finish(). Without the
+    // per-segment pass, fragments of flying pixels start tracks of their own.
+    if (cfg.min_voxel_neighbours > 0) non_isolated_centroids(s.downsample_grid, cfg.min_voxel_neighbours, obs.points);
     if (static_cast<int>(obs.points.size()) < cfg.min_segment_points) {
       auto& stats = s.skipped[obs.label];
       ++stats.count;
@@ -189,7 +193,12 @@ MapResult MapBuilder::finish() const {
         const Track& large = a_smaller ? b : a;
         const double overlap = large.grid.near_fraction(small.grid.centroids(), cfg.association_radius_m);
         const bool agree = best_label(a.votes) == best_label(b.votes);
-        if (overlap < (agree ? cfg.merge_overlap : cfg.min_overlap_label_mismatch)) continue;
+        // A same-label fragment inside the other's bounding box (a part first seen from another
+        // side, with no surface in common yet) belongs to it as well.
+        const bool nested = agree && large.grid.box().intersects(small.grid.box(), 0.0f) &&
+                            (small.grid.box().min.array() >= large.grid.box().min.array() - cfg.association_radius_m).all() &&
+                            (small.grid.box().max.array() <= large.grid.box().max.array() + cfg.association_radius_m).all();
+        if (!nested && overlap < (agree ? cfg.merge_overlap : cfg.min_overlap_label_mismatch)) continue;
         a.grid.merge(b.grid);
         for (const auto& [label, v] : b.votes) a.votes[label] += v;
         a.frames.insert(b.frames.begin(), b.frames.end());

@@ -24,9 +24,10 @@ struct MapperConfig {
   float min_depth_m = 0.05f, max_depth_m = 8.0f;
   int mask_erosion_px = 0;               // > 0 for external masks that bleed onto the background
   int min_segment_points = 10;           // after downsampling; smaller segments are skipped (and counted)
-  int outlier_k = 8;                     // statistical outlier removal per segment and per object
+  int min_voxel_neighbours = 0;          // > 0: per segment, voxels with fewer occupied neighbours are dropped (eats thin parts)
+  int outlier_k = 8;                     // statistical outlier removal per segment and per fused object
   double outlier_std_mul = 2.5;
-  float outlier_radius_m = 0.03;         // neighbour search radius of the outlier removal (>= 3 voxels)
+  float outlier_radius_m = 0.03;         // neighbour search radius (smaller eats thin parts: a balloon string)
   float association_radius_m = 0.015f;   // a segment point "overlaps" an object within this distance
   double min_overlap = 0.25;             // share of segment points near the object to associate
   double min_overlap_label_mismatch = 0.7;   // ... when the labels disagree

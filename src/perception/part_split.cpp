@@ -93,6 +93,13 @@ Plane fit_plane_ransac(const PointList& points, double threshold_m, int iteratio
   if (points.size() < 3) return best;
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<size_t> pick(0, points.size() - 1);
+  // Hypotheses are scored on at most 2000 sampled points: the inlier share is what matters.
+  PointList scored;
+  if (points.size() <= 2000) {
+    scored = points;
+  } else {
+    for (int i = 0; i < 2000; ++i) scored.push_back(points[pick(rng)]);
+  }
   size_t best_count = 0;
   for (int it = 0; it < iterations; ++it) {
     const Eigen::Vector3d& p0 = points[pick(rng)];
@@ -104,7 +111,7 @@ Plane fit_plane_ransac(const PointList& points, double threshold_m, int iteratio
     cand.normal = n.normalized();
     cand.offset = -cand.normal.dot(p0);
     size_t count = 0;
-    for (const auto& p : points) count += std::abs(cand.distance(p)) <= threshold_m ? 1 : 0;
+    for (const auto& p : scored) count += std::abs(cand.distance(p)) <= threshold_m ? 1 : 0;
     if (count > best_count) best_count = count, best = cand;
   }
   if (best_count < 3) return best;

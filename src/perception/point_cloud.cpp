@@ -233,6 +233,23 @@ double VoxelGrid::near_fraction(const Cloud& points, float radius_m) const {
   return static_cast<double>(near) / static_cast<double>(points.size());
 }
 
+void non_isolated_centroids(const VoxelGrid& grid, int min_neighbours, Cloud& out) {
+  out.clear();
+  out.reserve(grid.cells_.size());
+  constexpr std::int64_t kOffset = 1 << 20, kMask = (1 << 21) - 1;
+  for (const auto& cell : grid.cells_) {
+    const std::int64_t i0 = static_cast<std::int64_t>(cell.key >> 42) - kOffset;
+    const std::int64_t j0 = static_cast<std::int64_t>((cell.key >> 21) & kMask) - kOffset;
+    const std::int64_t k0 = static_cast<std::int64_t>(cell.key & kMask) - kOffset;
+    int found = 0;
+    for (int di = -1; di <= 1 && found < min_neighbours; ++di)
+      for (int dj = -1; dj <= 1 && found < min_neighbours; ++dj)
+        for (int dk = -1; dk <= 1 && found < min_neighbours; ++dk)
+          if ((di || dj || dk) && grid.find(VoxelGrid::pack(i0 + di, j0 + dj, k0 + dk)) >= 0) ++found;
+    if (found >= min_neighbours) out.push_back(cell.centroid());
+  }
+}
+
 void VoxelGrid::reserve(size_t cells) {
   size_t capacity = 64;
   while (capacity < 2 * cells) capacity *= 2;

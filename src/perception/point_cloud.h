@@ -74,6 +74,7 @@ class VoxelGrid {
     Eigen::Vector3f centroid() const { return (sum / count).cast<float>(); }
   };
   friend void voxel_downsample(const Cloud&, float, VoxelGrid&, Cloud&);
+  friend void non_isolated_centroids(const VoxelGrid&, int, Cloud&);
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
   std::uint64_t key_of(const Eigen::Vector3f& p) const;
   static std::uint64_t pack(std::int64_t i, std::int64_t j, std::int64_t k);
@@ -92,6 +93,10 @@ class VoxelGrid {
 Cloud voxel_downsample(const Cloud& cloud, float voxel_m);
 // The same into out, with a caller-owned grid (reset here) so that no memory is allocated per call.
 void voxel_downsample(const Cloud& cloud, float voxel_m, VoxelGrid& grid, Cloud& out);
+
+// The centroids of the grid's cells that have at least min_neighbours occupied cells among their 26
+// neighbours: the per-segment filter against isolated flying pixels (a few look-ups per voxel).
+void non_isolated_centroids(const VoxelGrid& grid, int min_neighbours, Cloud& out);
 
 // Buffers of the outlier removal, reused across calls (fresh pages are costly in the hot loop).
 struct OutlierWorkspace {

@@ -73,7 +73,7 @@ struct LocalFit {
 };
 
 LocalFit solve_from(const Start& start, const std::vector<Eigen::Vector3d>& fit_points,
-                    const SuperquadricFitOptions& o) {
+                    const SuperquadricFitOptions& o, int passes) {
   // Bounds around the principal-axes box of the points (see detail::FitBounds for why).
   detail::FitBounds bd;
   const Eigen::Vector3d half = start.scale;
@@ -108,11 +108,11 @@ LocalFit solve_from(const Start& start, const std::vector<Eigen::Vector3d>& fit_
   options.minimizer_progress_to_stdout = false;
   options.function_tolerance = 1e-5;
   options.parameter_tolerance = 1e-5;
-  // Two passes: the distance normalisation 1/|grad F| is frozen within a solve and refreshed at
+  // Passes: the distance normalisation 1/|grad F| is frozen within a solve and refreshed at
   // the first solution (a fixed-point iteration; the second pass converges in a few steps).
   ceres::Solver::Summary summary;
   int iterations = 0;
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = 0; pass < passes; ++pass) {
     residuals->set_weights(residuals->gradient_weights(params));
     ceres::Solve(options, &problem, &summary);
     iterations += static_cast<int>(summary.iterations.size());
@@ -177,7 +177,7 @@ SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, dou
   best.cost = std::numeric_limits<double>::infinity();
   const int first_axis = options.try_all_axes ? 0 : 2;
   for (int axis = first_axis; axis < 3; ++axis) {
-    LocalFit f = solve_from(permuted(base, axis), subset, options);
+    LocalFit f = solve_from(permuted(base, axis), subset, options, 2);
     if (f.cost < best.cost) best = f;
   }
   if (!std::isfinite(best.cost)) {
@@ -199,10 +199,16 @@ SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, dou
   // (scale *= s) and the smallest common addition d (scale += d) that put every point inside.
   // Scaling suits points beyond a long axis; adding suits a thin slab whose faces carry noise,
   // which scaling would turn into a large growth of the long axes.
+  // Growing only enlarges the set, so only points outside raw need checking.
   double s = 1.0;
-  for (const auto& p : points) s = std::max(s, scale_factor_to_contain(out.raw, p));
-  auto all_inside = [&points](const Superquadric& sq) {
-    for (const auto& p : points)
+  std::vector<Eigen::Vector3d> outside;
+  for (const auto& p : points) {
+    const double f = scale_factor_to_contain(out.raw, p);
+    if (f >= 1.0 - 1e-9 || out.raw.inside_outside(p) > 1.0) outside.push_back(p);
+    s = std::max(s, f);
+  }
+  auto all_inside = [&outside](const Superquadric& sq) {
+    for (const auto& p : outside)
       if (sq.inside_outside(p) > 1.0) return false;
     return true;
   };
@@ -215,11 +221,21 @@ SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, dou
   if (s > 1.0) {
     // Bisection on d in [0, the scaled candidate's largest addition], which is feasible: every
     // half-extent of raw + d_hi is at least the scaled one.
+    // Points inside at the lower bound stay inside at the answer, so they leave the search.
     double lo = 0.0, hi = (scaled.scale - out.raw.scale).maxCoeff();
-    for (int it = 0; it < 30; ++it) {
+    std::vector<Eigen::Vector3d> live = outside, still_out;
+    for (int it = 0; it < 30 && !live.empty(); ++it) {
       const double mid = 0.5 * (lo + hi);
       added.scale = out.raw.scale.array() + mid;
-      (all_inside(added) ? hi : lo) = mid;
+      still_out.clear();
+      for (const auto& p : live)
+        if (added.inside_outside(p) > 1.0) still_out.push_back(p);
+      if (still_out.empty()) {
+        hi = mid;
+      } else {
+        lo = mid;
+        live.swap(still_out);
+      }
     }
     added.scale = out.raw.scale.array() + hi;
   }

@@ -23,7 +23,7 @@ struct SuperquadricFitOptions {
   double huber_m = 0.004;          // robust loss scale on the distance residual, m
   // Bounds relative to the points' principal-axes box (half-extents h, centre m): centre within
   // m +- (center_bound_ratio h + slack), half-extents up to scale_bound_ratio h + slack.
-  double center_bound_ratio = 0.25, scale_bound_ratio = 1.15, bound_slack_m = 0.005;
+  double center_bound_ratio = 0.5, scale_bound_ratio = 1.3, bound_slack_m = 0.005;
   bool try_all_axes = true;        // also start with the superquadric z axis on each principal axis
   std::uint64_t seed = 0;
 };
