@@ -53,7 +53,8 @@ double json_number(const nlohmann::json& j, const char* key, double fallback, co
   return j[key].get<double>();
 }
 
-double finite_or_null_guard(double h) { return std::isfinite(h) ? h : std::numeric_limits<double>::infinity(); }
+// A barrier that cannot be evaluated (NaN) counts as violated in the statistics, never as far away.
+double nan_as_violated(double h) { return std::isnan(h) ? -std::numeric_limits<double>::infinity() : h; }
 
 }  // namespace
 
@@ -211,7 +212,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     violations.add(violated);
     if (time_to_goal_s < 0 && teleop->finished()) time_to_goal_s = state.time_s;
     for (size_t g = 0; g < semantic.group_names().size(); ++g)
-      stats.add(semantic.group_names()[g], finite_or_null_guard(group_h[g]));
+      stats.add(semantic.group_names()[g], nan_as_violated(group_h[g]));
     if (!log) {
       backend.send_velocity(to_joints(u_cert));
       backend.wait_for_tick();
