@@ -262,7 +262,11 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   s.min_h_env = stats.min_with_prefix("h_env_");
   s.min_h_self = stats.min_with_prefix("h_self_");
   s.min_h_lim = stats.min_with_prefix("h_lim_");
-  auto json_min = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  // null: the kind never came near (+inf); "nan": some barrier could not be evaluated (violated).
+  auto json_min = [](double v) {
+    if (std::isfinite(v)) return nlohmann::json(v);
+    return v < 0 ? nlohmann::json("nan") : nlohmann::json(nullptr);
+  };
   nlohmann::json minima;
   for (const auto& [name, h] : stats.minima()) minima[name] = json_min(h);
   s.json = {{"scene", scene.name}, {"seed", config.seed}, {"held", config.held},
