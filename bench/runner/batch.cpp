@@ -110,17 +110,7 @@ BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where) {
   return spec;
 }
 
-BatchSpec load_batch_spec(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(core::read_text_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw robot::ConfigError(path + ": not valid JSON (" + e.what() + ")");
-  } catch (const core::IoError& e) {
-    throw robot::ConfigError(e.what());
-  }
-  return parse_batch_spec(j, path);
-}
+BatchSpec load_batch_spec(const std::string& path) { return parse_batch_spec(read_config_json(path), path); }
 
 std::string episode_id(const std::string& scene, const std::string& held, FilterMode filter, std::uint64_t seed) {
   return underscored(scene) + "__" + underscored(held) + "__" + to_string(filter) + "__" + std::to_string(seed);

@@ -74,15 +74,18 @@ FilterMode parse_filter_mode(const std::string& s) {
   throw robot::ConfigError("unknown filter '" + s + "' (none, geometric, semantic)");
 }
 
-void apply_config_file(const std::string& path, EpisodeConfig& c) {
-  nlohmann::json j;
+nlohmann::json read_config_json(const std::string& path) {
   try {
-    j = nlohmann::json::parse(core::read_text_file(path));
+    return nlohmann::json::parse(core::read_text_file(path));
   } catch (const nlohmann::json::parse_error& e) {
     throw robot::ConfigError(path + ": not valid JSON (" + e.what() + ")");
   } catch (const core::IoError& e) {
     throw robot::ConfigError(e.what());
   }
+}
+
+void apply_config_file(const std::string& path, EpisodeConfig& c) {
+  const nlohmann::json j = read_config_json(path);
   if (!j.is_object()) throw robot::ConfigError(path + ": must be a JSON object");
   for (const auto& [key, value] : j.items())
     if (key != "robot" && key != "filter" && key != "teleop" && key != "episode")

@@ -41,6 +41,9 @@ struct EpisodeConfig {
   ViolationSettings violations;        // ground-truth violation counting (summary "violations")
 };
 
+// Parses a JSON file; throws robot::ConfigError("PATH: not valid JSON (...)" / "PATH: cannot open ...").
+nlohmann::json read_config_json(const std::string& path);
+
 // Reads a run configuration: {"robot": {...}, "filter": {...}, "teleop": {...}, "episode":
 // {"steps": N}}; missing keys keep the defaults. Throws robot::ConfigError("PATH: ...").
 void apply_config_file(const std::string& path, EpisodeConfig& config);
