@@ -65,6 +65,26 @@ class Progress {
   std::mutex mutex_;
 };
 
+// The spec-wide sections of a raw spec (validated later by parse_batch_spec).
+nlohmann::json spec_sections_of(const nlohmann::json& j) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const char* key : {"robot", "filter", "teleop", "episode"})
+    if (j.contains(key)) out[key] = j[key];
+  return out;
+}
+
+// A case's sections over the spec's, key by key inside each section (a case's "filter":
+// {"caution": ...} keeps the spec's other filter settings).
+nlohmann::json merged_sections(nlohmann::json base, const nlohmann::json& over) {
+  for (const auto& [key, value] : over.items()) {
+    if (base.contains(key) && base[key].is_object() && value.is_object())
+      base[key].merge_patch(value);
+    else
+      base[key] = value;
+  }
+  return base;
+}
+
 }  // namespace
 
 BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where) {
@@ -87,7 +107,22 @@ BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where) {
     if (!c.is_object() || !c.contains("scene") || !c.contains("held") || !c["scene"].is_string() ||
         !c["held"].is_string())
       throw robot::ConfigError(at + ": needs string 'scene' and 'held'");
-    spec.cases.push_back({c["scene"].get<std::string>(), c["held"].get<std::string>()});
+    BatchCase bc{c["scene"].get<std::string>(), c["held"].get<std::string>(), "", nlohmann::json::object()};
+    for (const auto& [key, value] : c.items()) {
+      if (key == "scene" || key == "held") continue;
+      if (key == "label") {
+        if (!value.is_string() || value.get<std::string>().empty())
+          throw robot::ConfigError(at + ": 'label' must be a non-empty string");
+        bc.label = value.get<std::string>();
+      } else if (key == "robot" || key == "filter" || key == "teleop" || key == "episode") {
+        bc.sections[key] = value;
+      } else {
+        throw robot::ConfigError(at + ": unknown key '" + key + "' (scene, held, label, robot, filter, teleop, episode)");
+      }
+    }
+    EpisodeConfig probe;   // a case's own settings fail here, not in a worker
+    apply_config_json(merged_sections(spec_sections_of(j), bc.sections), at, probe);
+    spec.cases.push_back(std::move(bc));
   }
   const auto& seeds = require(j, "seeds", where);
   if (!seeds.is_array() || seeds.empty()) throw robot::ConfigError(where + ": 'seeds' must be a non-empty array");
@@ -112,8 +147,10 @@ BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where) {
 
 BatchSpec load_batch_spec(const std::string& path) { return parse_batch_spec(read_config_json(path), path); }
 
-std::string episode_id(const std::string& scene, const std::string& held, FilterMode filter, std::uint64_t seed) {
-  return underscored(scene) + "__" + underscored(held) + "__" + to_string(filter) + "__" + std::to_string(seed);
+std::string episode_id(const std::string& scene, const std::string& held, FilterMode filter, std::uint64_t seed,
+                       const std::string& label) {
+  return underscored(scene) + "__" + underscored(held) + (label.empty() ? "" : "__" + underscored(label)) + "__" +
+         to_string(filter) + "__" + std::to_string(seed);
 }
 
 std::vector<EpisodeJob> expand(const BatchSpec& spec) {
@@ -122,14 +159,15 @@ std::vector<EpisodeJob> expand(const BatchSpec& spec) {
     for (FilterMode f : spec.filters)
       for (std::uint64_t seed : spec.seeds) {
         EpisodeJob job;
-        job.id = episode_id(c.scene, c.held, f, seed);
+        job.id = episode_id(c.scene, c.held, f, seed, c.label);
+        job.label = c.label;
         job.config.scene = c.scene;
         job.config.held = c.held;
         job.config.filter = f;
         job.config.seed = seed;
-        apply_config_json(spec.sections, spec.benchmark, job.config);
-        job.config.log_steps = false;          // 120 full logs would be ~1 GB; summaries suffice
+        job.config.log_steps = false;          // 120 full logs would be ~1 GB; a spec may ask for them
         job.config.log_angular_speed = true;   // Fig. 5 reads these
+        apply_config_json(merged_sections(spec.sections, c.sections), spec.benchmark, job.config);
         jobs.push_back(std::move(job));
       }
   return jobs;

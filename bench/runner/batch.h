@@ -15,10 +15,18 @@
 
 namespace semsafe::runner {
 
-struct BatchCase { std::string scene, held; };
+// One (scene, held object) case. A case may carry a label (part of its episodes' ids, so one
+// scene and object can appear twice with different settings) and its own robot/filter/teleop/
+// episode sections, merged over the spec's.
+struct BatchCase {
+  std::string scene, held;
+  std::string label;
+  nlohmann::json sections = nlohmann::json::object();
+};
 
-// {"benchmark": "table2", "cases": [{"scene":..,"held":..}], "seeds": [..], "filters": [..],
-//  "robot"/"filter"/"teleop"/"episode": sections as in a run configuration}.
+// {"benchmark": "table2", "cases": [{"scene":..,"held":.., ["label":.., "filter":{..}, ...]}],
+//  "seeds": [..], "filters": [..], "robot"/"filter"/"teleop"/"episode": sections as in a run
+//  configuration}.
 struct BatchSpec {
   std::string benchmark;
   std::vector<BatchCase> cases;
@@ -31,10 +39,12 @@ BatchSpec load_batch_spec(const std::string& path);
 BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where);
 
 struct EpisodeJob {
-  std::string id;          // "<scene>__<held>__<filter>__<seed>", spaces as '_'
+  std::string id;          // "<scene>__<held>[__<label>]__<filter>__<seed>", spaces as '_'
+  std::string label;       // the case's label ("" when none)
   EpisodeConfig config;
 };
-std::string episode_id(const std::string& scene, const std::string& held, FilterMode filter, std::uint64_t seed);
+std::string episode_id(const std::string& scene, const std::string& held, FilterMode filter, std::uint64_t seed,
+                       const std::string& label = "");
 // Every (case, filter, seed), in that order (deterministic).
 std::vector<EpisodeJob> expand(const BatchSpec& spec);
 

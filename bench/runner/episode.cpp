@@ -8,6 +8,7 @@
 #include "bench/runner/episode_log.h"
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/ground_truth_objects.h"
+#include "bench/runner/operator_factory.h"
 #include "core/io.h"
 #include "envelopes/bounding_fitter.h"
 #include "filter/safety_filter.h"
@@ -55,6 +56,28 @@ double json_number(const nlohmann::json& j, const char* key, double fallback, co
 
 // A barrier that cannot be evaluated (NaN) counts as violated in the statistics, never as far away.
 double nan_as_violated(double h) { return std::isnan(h) ? -std::numeric_limits<double>::infinity() : h; }
+
+bool json_bool(const nlohmann::json& j, const char* key, bool fallback, const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_boolean()) throw robot::ConfigError(where + ": '" + key + "' must be true or false");
+  return j[key].get<bool>();
+}
+
+void apply_episode_section(const nlohmann::json& e, const std::string& where, EpisodeConfig& c) {
+  if (!e.is_object()) throw robot::ConfigError(where + ": must be a JSON object");
+  for (const auto& [key, value] : e.items())
+    if (key != "steps" && key != "operator" && key != "adversarial_speed_m_s" && key != "log_steps")
+      throw robot::ConfigError(where + ": unknown key '" + key + "' (steps, operator, adversarial_speed_m_s, log_steps)");
+  const double steps = json_number(e, "steps", c.steps, where);
+  if (steps < 1) throw robot::ConfigError(where + ": 'steps' must be at least 1");
+  c.steps = static_cast<int>(steps);
+  if (e.contains("operator")) {
+    if (!e["operator"].is_string()) throw robot::ConfigError(where + ": 'operator' must be a string");
+    c.operator_kind = e["operator"].get<std::string>();
+  }
+  c.adversarial_speed_m_s = json_number(e, "adversarial_speed_m_s", c.adversarial_speed_m_s, where);
+  c.log_steps = json_bool(e, "log_steps", c.log_steps, where);
+}
 
 }  // namespace
 
@@ -110,11 +133,7 @@ void apply_config_json(const nlohmann::json& j, const std::string& path, Episode
     c.teleop.noise_m_s = json_number(t, "noise_m_s", c.teleop.noise_m_s, where);
     c.teleop.rotation_rate_rad_s = json_number(t, "rotation_rate_rad_s", c.teleop.rotation_rate_rad_s, where);
   }
-  if (j.contains("episode")) {
-    const double steps = json_number(j["episode"], "steps", c.steps, path + ": episode");
-    if (steps < 1) throw robot::ConfigError(path + ": episode: 'steps' must be at least 1");
-    c.steps = static_cast<int>(steps);
-  }
+  if (j.contains("episode")) apply_episode_section(j["episode"], path + ": episode", c);
 }
 
 nlohmann::json to_json(const EpisodeConfig& c) {
@@ -164,14 +183,9 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   kin.update(q0);
   semantic.capture_desired_rotation(q0);
   geometric.capture_desired_rotation(q0);
-  std::unique_ptr<Operator> teleop;
-  if (config.operator_kind == "teleop")
-    teleop = std::make_unique<ScriptedTeleoperator>(crossing_waypoints(scene, kin.origin(filter::kFrameTcp), config.seed),
-                                                    config.teleop, config.seed);
-  else if (config.operator_kind == "adversarial")
-    teleop = std::make_unique<AdversarialOperator>(scene, config.adversarial_speed_m_s, 1.0, config.seed);
-  else
-    throw robot::ConfigError("unknown operator '" + config.operator_kind + "' (teleop, adversarial)");
+  const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s};
+  const std::unique_ptr<Operator> teleop =
+      make_operator(operator_spec, scene, kin.origin(filter::kFrameTcp), config.seed);
 
   core::make_directories(out_dir);
   std::unique_ptr<EpisodeLog> log;

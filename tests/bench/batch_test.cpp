@@ -178,6 +178,36 @@ TEST(BatchSpec, EpisodeIdsAreUniqueAndReadable) {
   EXPECT_EQ(episode_id("laptop_books", "cup of water", FilterMode::kGeometric, 3), "laptop_books__cup_of_water__geometric__3");
 }
 
+TEST(BatchSpec, ACaseLabelAndItsOwnSectionsOverrideTheSpecsForThatCaseOnly) {
+  const auto spec = parse_batch_spec(nlohmann::json::parse(R"({"cases":[
+      {"scene":"books","held":"cup of water"},
+      {"scene":"books","held":"cup of water","label":"no caution","filter":{"caution_weight":1.0},
+       "episode":{"operator":"adversarial","log_steps":true}}],
+      "seeds":[1],"filters":["semantic"],"filter":{"alpha_sem":{"gamma":3.0}},"episode":{"steps":90}})"), "spec.json");
+  const auto jobs = expand(spec);
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[1].id, "books__cup_of_water__no_caution__semantic__1");
+  EXPECT_EQ(jobs[0].config.operator_kind, "teleop");
+  EXPECT_EQ(jobs[1].config.operator_kind, "adversarial");
+  EXPECT_FALSE(jobs[0].config.log_steps);
+  EXPECT_TRUE(jobs[1].config.log_steps);
+  EXPECT_EQ(jobs[1].config.steps, 90);   // the spec's episode section still applies
+  EXPECT_NE(jobs[0].config.filter_settings.caution_weight, 1.0);
+  EXPECT_EQ(jobs[1].config.filter_settings.caution_weight, 1.0);
+  EXPECT_EQ(jobs[1].config.filter_settings.alpha_sem.gamma, 3.0);   // merged, not replaced
+}
+
+TEST(BatchSpec, AnUnknownKeyInACaseIsNamedWithItsIndex) {
+  try {
+    parse_batch_spec(nlohmann::json::parse(R"({"cases":[{"scene":"books","held":"none","colour":"red"}],
+        "seeds":[1],"filters":["none"]})"), "spec.json");
+    FAIL() << "no error";
+  } catch (const robot::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("spec.json: cases[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("colour"), std::string::npos);
+  }
+}
+
 TEST(Fig5Stats, ReductionsCompareTheCupWithTheSponge) {
   const auto s = fig5_stats({0, 1, 2, 3, 4}, {0, 0.5, 1, 1.5, 2});
   EXPECT_DOUBLE_EQ(s.median_reduction_pct, 50.0);
