@@ -23,6 +23,7 @@ struct Track {
 
 struct Observation {
   Cloud points;
+  Cloud overlap_sample;   // evenly strided subset of points for the overlap share (association)
   AxisBox box;
   std::string label;
   double confidence = 0.0;
@@ -80,7 +81,7 @@ struct MapBuilder::State {
     for (size_t t = 0; t < tracks.size(); ++t) {
       const Track& track = tracks[t];
       if (!track.grid.box().intersects(obs.box, cfg.association_radius_m)) continue;
-      const double overlap = track.grid.near_fraction(obs.points, cfg.association_radius_m);
+      const double overlap = track.grid.near_fraction(obs.overlap_sample, cfg.association_radius_m);
       const bool agree = obs.known_label && best_label(track.votes) == obs.label;
       const bool unknown = !obs.known_label || track.votes.empty();
       const double needed = (agree || unknown) ? cfg.min_overlap : cfg.min_overlap_label_mismatch;
@@ -147,6 +148,11 @@ void MapBuilder::add_frame(const RgbdFrame& frame, const CameraIntrinsics& k, co
     }
     obs.points = remove_statistical_outliers(obs.points, cfg.outlier_k, cfg.outlier_std_mul, cfg.outlier_radius_m, s.outlier_ws);
     obs.box = bounds(obs.points);
+    // The overlap share is estimated on at most association_sample_points points: the decision
+    // compares it with thresholds (0.25, 0.5, 0.7) far wider than the sampling error (~1.5 %).
+    const size_t step = std::max<size_t>(1, obs.points.size() / static_cast<size_t>(std::max(1, cfg.association_sample_points)));
+    obs.overlap_sample.clear();
+    for (size_t i = 0; i < obs.points.size(); i += step) obs.overlap_sample.push_back(obs.points[i]);
     observations.push_back(std::move(obs));
   }
   for (auto& w : segs.warnings) s.warnings.push_back(where + ": " + w);

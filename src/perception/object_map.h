@@ -30,6 +30,7 @@ struct MapperConfig {
   float outlier_radius_m = 0.03;         // neighbour search radius (smaller eats thin parts: a balloon string)
   float association_radius_m = 0.015f;   // a segment point "overlaps" an object within this distance
   double min_overlap = 0.25;             // share of segment points near the object to associate
+  int association_sample_points = 1000;  // the share is estimated on at most about this many points
   double min_overlap_label_mismatch = 0.7;   // ... when the labels disagree
   double label_bonus = 0.5;              // added to the overlap score when the labels agree
   double merge_overlap = 0.5;            // final pass: merge objects overlapping this much

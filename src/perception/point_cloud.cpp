@@ -180,13 +180,26 @@ bool VoxelGrid::has_centroid_near(const Eigen::Vector3f& p, float radius_m) cons
   const std::int32_t own = find(pack(i0, j0, k0));
   if (own >= 0 && (cells_[static_cast<size_t>(own)].centroid() - p).squaredNorm() <= r2) return true;
   const int reach = static_cast<int>(std::ceil(radius_m / voxel_));
-  for (int di = -reach; di <= reach; ++di)
-    for (int dj = -reach; dj <= reach; ++dj)
+  // Cells whose box is farther than the radius from p cannot hold a near centroid: skipping them
+  // saves most of the 5^3 look-ups when the radius exceeds the voxel size.
+  const Eigen::Vector3f f(p.x() / voxel_ - static_cast<float>(i0), p.y() / voxel_ - static_cast<float>(j0),
+                          p.z() / voxel_ - static_cast<float>(k0));
+  auto gap = [](int d, float frac) { return d > 0 ? static_cast<float>(d) - frac : d < 0 ? frac - static_cast<float>(d) - 1.0f : 0.0f; };
+  const float r2_cells = r2 / (voxel_ * voxel_);
+  for (int di = -reach; di <= reach; ++di) {
+    const float gi = gap(di, f.x());
+    for (int dj = -reach; dj <= reach; ++dj) {
+      const float gj = gap(dj, f.y());
+      if (gi * gi + gj * gj > r2_cells) continue;
       for (int dk = -reach; dk <= reach; ++dk) {
         if (di == 0 && dj == 0 && dk == 0) continue;
+        const float gk = gap(dk, f.z());
+        if (gi * gi + gj * gj + gk * gk > r2_cells) continue;
         const std::int32_t c = find(pack(i0 + di, j0 + dj, k0 + dk));
         if (c >= 0 && (cells_[static_cast<size_t>(c)].centroid() - p).squaredNorm() <= r2) return true;
       }
+    }
+  }
   return false;
 }
 
@@ -316,27 +329,54 @@ Cloud remove_statistical_outliers(const Cloud& cloud, int k, double std_mul, flo
   ws.fill.assign(ws.start.begin(), ws.start.end() - 1);
   for (size_t i = 0; i < cloud.size(); ++i) ws.order[ws.fill[static_cast<size_t>(ws.cell_of[i])]++] = static_cast<std::uint32_t>(i);
 
+  // Cell by cell: the 27 neighbour cells are looked up once per cell, their points copied into a
+  // contiguous structure of arrays, and the distances of each point of the cell to all of them
+  // computed in one vectorisable loop before the k smallest are picked.
   const float r2 = search_radius_m * search_radius_m;
   ws.mean_dist.resize(cloud.size());
-  float best[64];
   const int kk = std::min(k, 64);
-  for (size_t i = 0; i < cloud.size(); ++i) {
-    // The k smallest squared distances; unseen neighbours are at least the radius away.
-    std::fill(best, best + kk, r2);
-    int worst = 0;
-    ws.cells.neighbour_cells(cloud[i], ws.neighbours);
-    for (std::int32_t c : ws.neighbours)
-      for (std::uint32_t e = ws.start[static_cast<size_t>(c)]; e < ws.start[static_cast<size_t>(c) + 1]; ++e) {
-        const std::uint32_t j = ws.order[e];
-        if (j == i) continue;
-        const float d2 = (cloud[j] - cloud[i]).squaredNorm();
-        if (d2 >= best[worst]) continue;
-        best[worst] = d2;
-        worst = static_cast<int>(std::max_element(best, best + kk) - best);
+  for (size_t c = 0; c < ws.cells.size(); ++c) {
+    const std::uint32_t first = ws.start[c], last = ws.start[c + 1];
+    if (first == last) continue;
+    ws.cells.neighbour_cells(cloud[ws.order[first]], ws.neighbours);
+    ws.cand_x.clear(), ws.cand_y.clear(), ws.cand_z.clear();
+    size_t own_offset = 0;
+    for (std::int32_t n : ws.neighbours) {
+      if (static_cast<size_t>(n) == c) own_offset = ws.cand_x.size();
+      for (std::uint32_t e = ws.start[static_cast<size_t>(n)]; e < ws.start[static_cast<size_t>(n) + 1]; ++e) {
+        const Eigen::Vector3f& q = cloud[ws.order[e]];
+        ws.cand_x.push_back(q.x()), ws.cand_y.push_back(q.y()), ws.cand_z.push_back(q.z());
       }
-    double sum = 0.0;
-    for (int q = 0; q < kk; ++q) sum += std::sqrt(static_cast<double>(best[q]));
-    ws.mean_dist[i] = sum / kk;
+    }
+    const size_t m = ws.cand_x.size();
+    ws.cand_d2.resize(m);
+    ws.cand_near.resize(m);
+    float* near = ws.cand_near.data();
+    const float* cx = ws.cand_x.data();
+    const float* cy = ws.cand_y.data();
+    const float* cz = ws.cand_z.data();
+    float* d2 = ws.cand_d2.data();
+    for (std::uint32_t e = first; e < last; ++e) {
+      const std::uint32_t i = ws.order[e];
+      const float px = cloud[i].x(), py = cloud[i].y(), pz = cloud[i].z();
+      for (size_t j = 0; j < m; ++j) {
+        const float dx = cx[j] - px, dy = cy[j] - py, dz = cz[j] - pz;
+        d2[j] = dx * dx + dy * dy + dz * dz;
+      }
+      d2[own_offset + (e - first)] = r2;   // the point itself (its own cell's points are in order)
+      // The k smallest squared distances: those within the radius, compacted without branches,
+      // then partially sorted; unseen neighbours are at least the radius away.
+      size_t n = 0;
+      for (size_t j = 0; j < m; ++j) {
+        near[n] = d2[j];
+        n += d2[j] < r2 ? 1 : 0;
+      }
+      const size_t used = std::min(n, static_cast<size_t>(kk));
+      if (n > used) std::nth_element(near, near + used - 1, near + n);
+      double sum = static_cast<double>(kk - static_cast<int>(used)) * search_radius_m;
+      for (size_t q = 0; q < used; ++q) sum += std::sqrt(static_cast<double>(near[q]));
+      ws.mean_dist[i] = sum / kk;
+    }
   }
   return keep_by_statistic(cloud, ws.mean_dist, std_mul);
 }

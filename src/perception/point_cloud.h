@@ -104,6 +104,7 @@ struct OutlierWorkspace {
   std::vector<std::int32_t> cell_of, neighbours;
   std::vector<std::uint32_t> start, fill, order;
   std::vector<double> mean_dist;
+  std::vector<float> cand_x, cand_y, cand_z, cand_d2, cand_near;   // one cell's neighbourhood, structure of arrays
 };
 
 // Statistical outlier removal, PCL's statistic: drops points whose mean distance to their k nearest
