@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <set>
 #include <thread>
 
+#include "bench/runner/ground_truth_context.h"
 #include "core/io.h"
 
 namespace semsafe::runner {
@@ -68,7 +70,7 @@ class Progress {
 // The spec-wide sections of a raw spec (validated later by parse_batch_spec).
 nlohmann::json spec_sections_of(const nlohmann::json& j) {
   nlohmann::json out = nlohmann::json::object();
-  for (const char* key : {"robot", "filter", "teleop", "episode"})
+  for (const char* key : {"robot", "filter", "teleop", "episode", "pipeline"})
     if (j.contains(key)) out[key] = j[key];
   return out;
 }
@@ -92,7 +94,7 @@ BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where) {
   BatchSpec spec;
   for (const auto& [key, value] : j.items()) {
     if (key == "benchmark" || key == "cases" || key == "seeds" || key == "filters" || key == "description") continue;
-    if (key == "robot" || key == "filter" || key == "teleop" || key == "episode") {
+    if (key == "robot" || key == "filter" || key == "teleop" || key == "episode" || key == "pipeline") {
       spec.sections[key] = value;
       continue;
     }
@@ -114,10 +116,11 @@ BatchSpec parse_batch_spec(const nlohmann::json& j, const std::string& where) {
         if (!value.is_string() || value.get<std::string>().empty())
           throw robot::ConfigError(at + ": 'label' must be a non-empty string");
         bc.label = value.get<std::string>();
-      } else if (key == "robot" || key == "filter" || key == "teleop" || key == "episode") {
+      } else if (key == "robot" || key == "filter" || key == "teleop" || key == "episode" || key == "pipeline") {
         bc.sections[key] = value;
       } else {
-        throw robot::ConfigError(at + ": unknown key '" + key + "' (scene, held, label, robot, filter, teleop, episode)");
+        throw robot::ConfigError(at + ": unknown key '" + key +
+                                 "' (scene, held, label, robot, filter, teleop, episode, pipeline)");
       }
     }
     EpisodeConfig probe;   // a case's own settings fail here, not in a worker
@@ -217,50 +220,120 @@ bool episode_complete(const std::string& dir, const EpisodeConfig& config) {
   return true;
 }
 
+namespace {
+
+// Runs fn(i) for i in [0, n) on up to `jobs` threads.
+void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) fn(i);
+  };
+  std::vector<std::thread> threads;
+  const int count = std::max(1, std::min<int>(jobs, static_cast<int>(n)));
+  for (int t = 0; t < count; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+}
+
+// The case stage before any episode: each (scene, seed) scan mapped once, then each (scene, seed,
+// held) context made once, so the three filters of a case share the same map and context (a remote
+// LLM need not answer twice alike). Failures are recorded against every job of the case.
+void prepare_cases(const std::vector<EpisodeJob*>& todo, const BatchOptions& options, BatchResult& result,
+                   std::vector<std::string>& failed_ids) {
+  std::vector<EpisodeJob*> maps, contexts;
+  std::set<std::string> seen_maps, seen_contexts;
+  for (EpisodeJob* job : todo) {
+    const auto& c = job->config;
+    const std::string key = c.scene + "#" + std::to_string(c.seed);
+    if (uses_scan(c.pipeline) && seen_maps.insert(key).second) maps.push_back(job);
+    if (c.context_path.empty() && c.pipeline.context == ContextSource::kSynthesised &&
+        seen_contexts.insert(key + "#" + c.held).second)
+      contexts.push_back(job);
+  }
+  if (maps.empty() && contexts.empty()) return;
+  if (options.progress)
+    std::printf("case stage: %zu scan(s) to map, %zu context(s) to synthesise\n", maps.size(), contexts.size());
+  std::mutex mutex;
+  auto fail = [&](const EpisodeJob& job, const std::string& what) {
+    std::lock_guard<std::mutex> lock(mutex);
+    result.failures.push_back("case " + job.config.scene + " seed " + std::to_string(job.config.seed) + ": " + what);
+    for (const EpisodeJob* other : todo)
+      if (other->config.scene == job.config.scene && other->config.seed == job.config.seed)
+        failed_ids.push_back(other->id);
+  };
+  const auto t0 = Clock::now();
+  parallel_for(maps.size(), options.jobs, [&](std::size_t i) {
+    const auto& c = maps[i]->config;
+    try {
+      prepare_case_map(sim::load_scene(c.scene, c.seed), c.pipeline, c.cases_dir);
+    } catch (const std::exception& e) {
+      fail(*maps[i], e.what());
+    }
+  });
+  for (EpisodeJob* job : contexts) {   // cheap offline; a remote model has its own concurrency
+    const auto& c = job->config;
+    try {
+      const auto scene = sim::load_scene(c.scene, c.seed);
+      case_context(scene, c.held, case_objects(scene, c.pipeline, c.cases_dir, c.surface_spacing_m, nullptr),
+                   c.pipeline, c.cases_path.empty() ? default_cases_path() : c.cases_path, c.cases_dir, nullptr);
+    } catch (const std::exception& e) {
+      fail(*job, e.what());
+    }
+  }
+  if (options.progress)
+    std::printf("case stage: done in %.1f s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+}
+
+}  // namespace
+
 BatchResult run_batch(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, const BatchOptions& options) {
   const auto start = Clock::now();
   BatchResult result;
-  std::vector<const EpisodeJob*> todo;
+  std::vector<EpisodeJob> pending;
   for (const auto& job : jobs) {
     if (episode_complete(episode_dir(out_dir, job.id), job.config))
       ++result.skipped;
     else
-      todo.push_back(&job);
+      pending.push_back(job);
   }
-  if (options.max_episodes >= 0 && static_cast<int>(todo.size()) > options.max_episodes)
-    todo.resize(options.max_episodes);
+  if (options.max_episodes >= 0 && static_cast<int>(pending.size()) > options.max_episodes)
+    pending.resize(options.max_episodes);
+  std::vector<EpisodeJob*> todo;
+  for (auto& job : pending) {
+    if (job.config.cases_dir.empty()) job.config.cases_dir = out_dir + "/cases";
+    todo.push_back(&job);
+  }
   if (options.progress)
     std::printf("%zu episodes: %d complete, %zu to run on %d thread(s)\n", jobs.size(), result.skipped, todo.size(),
                 std::max(1, options.jobs));
+  std::vector<std::string> case_failed;
+  prepare_cases(todo, options, result, case_failed);
+  todo.erase(std::remove_if(todo.begin(), todo.end(),
+                            [&](const EpisodeJob* j) {
+                              return std::find(case_failed.begin(), case_failed.end(), j->id) != case_failed.end();
+                            }),
+             todo.end());
   Progress progress(static_cast<int>(todo.size()), options.progress);
-  std::atomic<std::size_t> next{0};
   std::mutex mutex;
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
-      const EpisodeJob& job = *todo[i];
-      const auto t0 = Clock::now();
-      std::string line;
-      try {
-        const auto s = run_episode(job.config, episode_dir(out_dir, job.id));
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "%s: %.1f%% of steps violate, %.1f s", job.id.c_str(),
-                      s.violations.pct(s.violations.any), std::chrono::duration<double>(Clock::now() - t0).count());
-        line = buf;
-        std::lock_guard<std::mutex> lock(mutex);
-        ++result.ran;
-        result.simulated_s += job.config.steps / job.config.robot.control_rate_hz;
-      } catch (const std::exception& e) {
-        line = job.id + ": FAILED: " + e.what();
-        std::lock_guard<std::mutex> lock(mutex);
-        result.failures.push_back(job.id + ": " + e.what());
-      }
-      progress.done(line);
+  parallel_for(todo.size(), options.jobs, [&](std::size_t i) {
+    const EpisodeJob& job = *todo[i];
+    const auto t0 = Clock::now();
+    std::string line;
+    try {
+      const auto s = run_episode(job.config, episode_dir(out_dir, job.id));
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s: %.1f%% of steps violate, %.1f s", job.id.c_str(),
+                    s.violations.pct(s.violations.any), std::chrono::duration<double>(Clock::now() - t0).count());
+      line = buf;
+      std::lock_guard<std::mutex> lock(mutex);
+      ++result.ran;
+      result.simulated_s += job.config.steps / job.config.robot.control_rate_hz;
+    } catch (const std::exception& e) {
+      line = job.id + ": FAILED: " + e.what();
+      std::lock_guard<std::mutex> lock(mutex);
+      result.failures.push_back(job.id + ": " + e.what());
     }
-  };
-  std::vector<std::thread> threads;
-  const int n = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));
-  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
+    progress.done(line);
+  });
   std::sort(result.failures.begin(), result.failures.end());
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;

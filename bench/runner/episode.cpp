@@ -10,10 +10,10 @@
 #include "bench/runner/ground_truth_objects.h"
 #include "bench/runner/operator_factory.h"
 #include "core/io.h"
-#include "envelopes/bounding_fitter.h"
 #include "filter/safety_filter.h"
 #include "filter/semantic_adapter.h"
-#include "robot/mujoco_backend.h"
+#include "robot/backend_config.h"
+#include "sim/sim_model.h"
 
 namespace semsafe::runner {
 namespace {
@@ -111,8 +111,8 @@ void apply_config_file(const std::string& path, EpisodeConfig& c) {
   const nlohmann::json j = read_config_json(path);
   if (!j.is_object()) throw robot::ConfigError(path + ": must be a JSON object");
   for (const auto& [key, value] : j.items())
-    if (key != "robot" && key != "filter" && key != "teleop" && key != "episode")
-      throw robot::ConfigError(path + ": unknown section '" + key + "' (robot, filter, teleop, episode)");
+    if (key != "robot" && key != "filter" && key != "teleop" && key != "episode" && key != "pipeline")
+      throw robot::ConfigError(path + ": unknown section '" + key + "' (robot, filter, teleop, episode, pipeline)");
   apply_config_json(j, path, c);
 }
 
@@ -134,6 +134,7 @@ void apply_config_json(const nlohmann::json& j, const std::string& path, Episode
     c.teleop.rotation_rate_rad_s = json_number(t, "rotation_rate_rad_s", c.teleop.rotation_rate_rad_s, where);
   }
   if (j.contains("episode")) apply_episode_section(j["episode"], path + ": episode", c);
+  if (j.contains("pipeline")) c.pipeline = parse_pipeline_settings(j["pipeline"], path + ": pipeline");
 }
 
 nlohmann::json to_json(const EpisodeConfig& c) {
@@ -141,30 +142,33 @@ nlohmann::json to_json(const EpisodeConfig& c) {
           {"monitor", c.monitor}, {"steps", c.steps}, {"operator", c.operator_kind}, {"context_path", c.context_path},
           {"robot", {{"backend", c.robot.backend}, {"control_rate_hz", c.robot.control_rate_hz},
                      {"physics_rate_hz", c.robot.physics_rate_hz}, {"initial_pose", c.robot.initial_pose}}},
-          {"filter_settings", filter::to_json(c.filter_settings)},
+          {"filter_settings", filter::to_json(c.filter_settings)}, {"pipeline", to_json(c.pipeline)},
           {"teleop", {{"max_speed_m_s", c.teleop.max_speed_m_s}, {"lowpass_tau_s", c.teleop.lowpass_tau_s},
                       {"noise_m_s", c.teleop.noise_m_s}, {"rotation_rate_rad_s", c.teleop.rotation_rate_rad_s}}}};
 }
 
 EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir) {
-  // Scene, model and backend.
+  // Scene, model, envelopes and context: everything that can fail on bad input comes first.
   const auto scene = sim::load_scene(config.scene, config.seed);
   const auto held = sim::load_held_object(config.held);
   const auto sim_model = sim::SimModel::build(scene, held);
-  if (config.robot.backend != "mujoco")
-    throw robot::ConfigError("run: episodes with ground-truth logging need the mujoco backend");
-  robot::BackendConfig robot_config = config.robot;
-  robot::MujocoBackend backend(*sim_model, robot_config);
-  const double dt = backend.control_period_s();
-
-  // Envelopes from the ground-truth geometry, the semantic context, the filters.
-  const auto truth = ground_truth_context(config.cases_path.empty() ? default_cases_path() : config.cases_path,
-                                          config.held, scene.labels());
-  const auto context = config.context_path.empty() ? truth : context::load_context(config.context_path);
+  const std::string cases_dir = config.cases_dir.empty() ? out_dir + "/case" : config.cases_dir;
+  const std::string cases_path = config.cases_path.empty() ? default_cases_path() : config.cases_path;
+  std::vector<std::string> warnings;
+  const auto objects = case_objects(scene, config.pipeline, cases_dir, config.surface_spacing_m, &warnings);
+  const auto truth = ground_truth_context(cases_path, config.held, scene.labels());
+  const auto context = config.context_path.empty()
+                           ? case_context(scene, config.held, objects, config.pipeline, cases_path, cases_dir, &warnings)
+                           : context::load_context(config.context_path);
   GroundTruthChecker checker(scene, held, truth, config.violations);
-  const envelopes::BoundingSuperquadricFitter fitter;
-  const auto env = envelopes::build_envelopes(ground_truth_objects(scene, config.surface_spacing_m), context,
-                                              envelope_workspace(scene), fitter);
+  const auto fitter = make_case_fitter(config.pipeline);
+  const auto env = envelopes::build_envelopes(objects, context, envelope_workspace(scene), *fitter);
+
+  // The configured backend: the simulated arm, or the real FR3 with the same filter and context.
+  // Violations are counted against the scene description on either (on the real arm that is the
+  // described scene, not a measurement of it).
+  const std::unique_ptr<robot::RobotBackend> backend = robot::make_backend(config.robot, sim_model.get());
+  const double dt = backend->control_period_s();
   filter::FilterSettings settings = config.filter_settings;
   settings.dt_s = dt;
   const auto held_for_filter = filter_held_object(held);
@@ -179,7 +183,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
 
   filter::DiffIk ik(config.ik);
   filter::Fr3Kinematics kin;
-  const Vector7d q0 = to_vec(backend.read_state().q);
+  const Vector7d q0 = to_vec(backend->read_state().q);
   kin.update(q0);
   semantic.capture_desired_rotation(q0);
   geometric.capture_desired_rotation(q0);
@@ -200,7 +204,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   Eigen::Matrix3d R_prev = kin.rotation(filter::kFrameTcp);
 
   for (int step = 0; step < config.steps; ++step) {
-    const auto state = backend.read_state();
+    const auto state = backend->read_state();
     const Vector7d q = to_vec(state.q);
     kin.update(q);
     const Eigen::Vector3d tcp = kin.origin(filter::kFrameTcp);
@@ -231,8 +235,8 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     for (size_t g = 0; g < semantic.group_names().size(); ++g)
       stats.add(semantic.group_names()[g], nan_as_violated(group_h[g]));
     if (!log) {
-      backend.send_velocity(to_joints(u_cert));
-      backend.wait_for_tick();
+      backend->send_velocity(to_joints(u_cert));
+      backend->wait_for_tick();
       continue;
     }
 
@@ -262,13 +266,15 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     row["violates"] = violated.kinds();
     log->write(row);
 
-    backend.send_velocity(to_joints(u_cert));
-    backend.wait_for_tick();
+    backend->send_velocity(to_joints(u_cert));
+    backend->wait_for_tick();
   }
   if (log) log->finish();
   if (config.log_angular_speed)
     core::write_file_atomic(out_dir + "/angular_speed.json", nlohmann::json(angular_speed).dump() + "\n");
 
+  nlohmann::json pipeline_used = to_json(config.pipeline);
+  if (!config.context_path.empty()) pipeline_used["context"] = "file " + config.context_path;
   EpisodeSummary s;
   s.relaxed_steps = relaxed;
   s.safe_stops = stops;
@@ -288,7 +294,8 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   for (const auto& [name, h] : stats.minima()) minima[name] = json_min(h);
   s.json = {{"scene", scene.name}, {"seed", config.seed}, {"held", config.held},
             {"filter", to_string(config.filter)}, {"monitor", config.monitor},
-            {"model", sim_model->identity()}, {"steps", config.steps}, {"control_period_s", dt},
+            {"model", sim_model->identity()}, {"backend", backend->name()}, {"steps", config.steps},
+            {"control_period_s", dt},
             {"operator", config.operator_kind},
             {"waypoints", teleop->waypoints_total()}, {"waypoints_reached", teleop->waypoints_reached()},
             {"relaxed_steps", relaxed}, {"safe_stops", stops},
@@ -304,7 +311,8 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"solve_us", to_json(percentiles(solve_us))}, {"filter_step_us", to_json(percentiles(step_us))},
             {"deviation_norm", to_json(percentiles(deviation))},
             {"tcp_angular_speed", to_json(percentiles(angular_speed))},
-            {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()}};
+            {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()},
+            {"pipeline", pipeline_used}, {"warnings", warnings}};
   core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/config.json", to_json(config).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/summary.json", s.json.dump(2) + "\n");

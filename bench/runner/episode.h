@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "bench/runner/case_pipeline.h"
 #include "bench/runner/teleoperator.h"
 #include "bench/runner/violations.h"
 #include "filter/diff_ik.h"
@@ -29,7 +30,10 @@ struct EpisodeConfig {
   int steps = 1350;                    // 30 s at 45 Hz
   std::string operator_kind = "teleop";  // "teleop" (scripted waypoints) or "adversarial" (random dashes)
   double adversarial_speed_m_s = 0.4;
-  std::string context_path;            // semantic context JSON; empty: the dataset's ground truth
+  std::string context_path;            // semantic context JSON; empty: the pipeline's context
+  PipelineSettings pipeline;           // where envelopes and context come from (case_pipeline.h)
+  std::string cases_dir;               // case artifacts (maps, contexts); empty: <out_dir>/case. Not a
+                                       //   setting: left out of to_json, so a moved run still resumes
   std::string cases_path;              // ground-truth dataset (default llm/data/constraints.jsonl)
   robot::BackendConfig robot;
   filter::FilterSettings filter_settings;
@@ -45,7 +49,8 @@ struct EpisodeConfig {
 nlohmann::json read_config_json(const std::string& path);
 
 // Reads a run configuration: {"robot": {...}, "filter": {...}, "teleop": {...}, "episode":
-// {"steps": N}}; missing keys keep the defaults. Throws robot::ConfigError("PATH: ...").
+// {"steps": N, "operator": .., "log_steps": ..}, "pipeline": {...}}; missing keys keep the
+// defaults. Throws robot::ConfigError("PATH: ...").
 void apply_config_file(const std::string& path, EpisodeConfig& config);
 // The same for sections already parsed (other keys of j are ignored); where names the source.
 void apply_config_json(const nlohmann::json& j, const std::string& where, EpisodeConfig& config);
@@ -61,7 +66,10 @@ struct EpisodeSummary {
 // Runs the episode and writes out_dir/{steps.jsonl (if log_steps), angular_speed.json (if
 // log_angular_speed), context.json, config.json, summary.json} (each atomically; summary.json
 // last, so its presence marks a complete episode). Each step is also checked against the ground
-// truth (violations.h) whatever the filter: summary "violations", and "violates" in steps.jsonl. Throws with a one-line message on bad input.
+// truth (violations.h) whatever the filter: summary "violations", and "violates" in steps.jsonl.
+// Everything that can fail on bad input (scene, context, map, envelopes) is done before the
+// backend is created, so a configuration error never reaches a moving robot. Throws with a
+// one-line message on bad input.
 EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir);
 
 }  // namespace semsafe::runner

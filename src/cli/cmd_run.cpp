@@ -10,7 +10,7 @@ namespace semsafe::cli {
 void register_run_commands(CLI::App& app) {
   struct Options {
     runner::EpisodeConfig episode;
-    std::string filter = "semantic", filter_mode = "enforce", op = "teleop", config, backend, out;
+    std::string filter = "semantic", filter_mode = "enforce", op, config, backend, out;
     int steps = 0;
   };
   auto opt = std::make_shared<Options>();
@@ -21,8 +21,7 @@ void register_run_commands(CLI::App& app) {
   cmd->add_option("--filter-mode", opt->filter_mode,
                   "enforce | monitor (run unfiltered, log what the filter would have done)")->capture_default_str();
   cmd->add_option("--operator", opt->op,
-                  "Command source: teleop (scripted teleoperator) | adversarial (random dashes at objects)")
-      ->capture_default_str();
+                  "Command source: teleop (scripted teleoperator, default) | adversarial (random dashes at objects)");
   cmd->add_option("--seed", opt->episode.seed, "Scene layout and operator seed")->capture_default_str();
   cmd->add_option("--steps", opt->steps, "Control steps (default 1350 = 30 s at 45 Hz, or the config's)");
   cmd->add_option("--context", opt->episode.context_path,
@@ -40,7 +39,7 @@ void register_run_commands(CLI::App& app) {
       if (opt->filter_mode != "enforce" && opt->filter_mode != "monitor")
         throw std::runtime_error("--filter-mode: unknown mode '" + opt->filter_mode + "' (enforce, monitor)");
       e.monitor = opt->filter_mode == "monitor";
-      e.operator_kind = opt->op;
+      if (!opt->op.empty()) e.operator_kind = opt->op;
       const auto s = runner::run_episode(e, opt->out);
       std::printf("run: %s held=%s filter=%s%s seed=%llu: %d steps, min h sem %.4g env %.4g self %.4g lim %.4g, "
                   "relaxed %d, safe stops %d -> %s\n",

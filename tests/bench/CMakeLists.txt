@@ -10,3 +10,7 @@ semsafe_gtest(runner_batch_tests
   SOURCES batch_test.cpp
   DEPS semsafe_runner
   TIMEOUT 300)
+semsafe_gtest(runner_case_pipeline_tests
+  SOURCES case_pipeline_test.cpp
+  DEPS semsafe_runner
+  TIMEOUT 120)

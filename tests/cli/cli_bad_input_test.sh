@@ -32,6 +32,18 @@ expect_error unknown_held "unknown held object 'teapot'" render --scene books --
 expect_error zero_frames "frames" render --scene books --frames 0 --out "$tmp/out"
 expect_error unknown_subcommand "" dance
 
+# The sim-to-real switch: configuration errors stop `semsafe run` before a backend is created.
+echo '{"robot": {"backend": "franka", "robot_ip": "192.0.2.1"}}' >"$tmp/franka.json"
+echo '{"pipeline": {"envelopes": "map"}}' >"$tmp/map_without_dir.json"
+echo '{"robot": {"backend": "mujoco"}, "filter": ' >"$tmp/broken_run.json"
+expect_error unknown_backend "unknown backend 'kuka'" run --backend kuka --out "$tmp/out"
+expect_error franka_without_ip "needs 'robot_ip'" run --backend franka --out "$tmp/out"
+# Without libfranka: "not part of this build"; with it, the unreachable TEST-NET address fails.
+expect_error franka_backend "franka" run --config "$tmp/franka.json" --steps 1 --out "$tmp/out"
+expect_error map_without_dir "needs 'map_dir'" run --config "$tmp/map_without_dir.json" --out "$tmp/out"
+expect_error broken_run_config "broken_run.json: not valid JSON" run --config "$tmp/broken_run.json" --out "$tmp/out"
+expect_error unknown_operator "unknown operator 'ghost'" run --operator ghost --steps 1 --out "$tmp/out"
+
 if "$semsafe" --help | grep -q render; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL help lists render"; fi
 
 echo "$passed passed, $failed failed"

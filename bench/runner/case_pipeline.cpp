@@ -1,0 +1,217 @@
+#include "bench/runner/case_pipeline.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "bench/runner/ground_truth_context.h"
+#include "bench/runner/ground_truth_objects.h"
+#include "core/io.h"
+#include "envelopes/bounding_fitter.h"
+#include "llm/synth/evaluation.h"
+#include "llm/synth/llm_config.h"
+#include "perception/map_io.h"
+#include "perception/part_split.h"
+#include "perception/pipeline.h"
+#include "perception/superquadric_fit.h"
+#include "render/dataset.h"
+#include "robot/backend_config.h"
+
+namespace semsafe::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string underscored(std::string s) {
+  for (char& c : s)
+    if (c == ' ' || c == '/') c = '_';
+  return s;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Labels of the surfaces other objects stand on: "under" stops at their top. A map does not know
+// which object is the support, so the label decides (the scene description marks it itself).
+bool is_support_label(const std::string& label) {
+  static const char* const kSupports[] = {"table", "kitchen counter", "counter", "countertop", "desk", "workbench"};
+  const std::string l = lower(label);
+  return std::any_of(std::begin(kSupports), std::end(kSupports), [&](const char* s) { return l == s; });
+}
+
+EnvelopeSource parse_envelope_source(const std::string& s, const std::string& where) {
+  if (s == "ground_truth") return EnvelopeSource::kGroundTruth;
+  if (s == "perception") return EnvelopeSource::kPerception;
+  if (s == "map") return EnvelopeSource::kMap;
+  throw robot::ConfigError(where + ": envelopes: unknown source '" + s + "' (ground_truth, perception, map)");
+}
+const char* to_string(EnvelopeSource s) {
+  switch (s) {
+    case EnvelopeSource::kGroundTruth: return "ground_truth";
+    case EnvelopeSource::kPerception: return "perception";
+    case EnvelopeSource::kMap: return "map";
+  }
+  return "ground_truth";
+}
+ContextSource parse_context_source(const std::string& s, const std::string& where) {
+  if (s == "ground_truth") return ContextSource::kGroundTruth;
+  if (s == "synthesised" || s == "synthesized") return ContextSource::kSynthesised;
+  throw robot::ConfigError(where + ": context: unknown source '" + s + "' (ground_truth, synthesised)");
+}
+const char* to_string(ContextSource s) { return s == ContextSource::kGroundTruth ? "ground_truth" : "synthesised"; }
+
+std::string string_field(const nlohmann::json& j, const char* key, const std::string& fallback, const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_string()) throw robot::ConfigError(where + ": '" + key + "' must be a string");
+  return j[key].get<std::string>();
+}
+double number_field(const nlohmann::json& j, const char* key, double fallback, const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_number()) throw robot::ConfigError(where + ": '" + key + "' must be a number");
+  return j[key].get<double>();
+}
+
+std::string map_source_dir(const PipelineSettings& p, const std::string& cases_dir, const sim::SceneDescription& scene) {
+  return p.envelopes == EnvelopeSource::kMap ? p.map_dir : case_map_dir(cases_dir, scene.name, scene.seed);
+}
+
+}  // namespace
+
+PipelineSettings parse_pipeline_settings(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw robot::ConfigError(where + ": must be a JSON object");
+  static const char* const kKeys[] = {"envelopes", "context", "map_dir", "fitter", "frames", "width",
+                                      "height", "noise", "pose_noise_m", "pose_noise_deg", "llm"};
+  for (const auto& [key, value] : j.items())
+    if (std::none_of(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; }))
+      throw robot::ConfigError(where + ": unknown key '" + key + "'");
+  PipelineSettings p;
+  p.envelopes = parse_envelope_source(string_field(j, "envelopes", "ground_truth", where), where);
+  p.context = parse_context_source(string_field(j, "context", "ground_truth", where), where);
+  p.map_dir = string_field(j, "map_dir", "", where);
+  if (p.envelopes == EnvelopeSource::kMap && p.map_dir.empty())
+    throw robot::ConfigError(where + ": envelopes 'map' needs 'map_dir' (a folder written by semsafe map)");
+  p.fitter = string_field(j, "fitter", p.fitter, where);
+  if (p.fitter != "auto" && p.fitter != "ceres" && p.fitter != "bounding")
+    throw robot::ConfigError(where + ": fitter: unknown '" + p.fitter + "' (auto, ceres, bounding)");
+  p.frames = static_cast<int>(number_field(j, "frames", p.frames, where));
+  p.width = static_cast<int>(number_field(j, "width", p.width, where));
+  p.height = static_cast<int>(number_field(j, "height", p.height, where));
+  if (p.frames < 2 || p.width < 64 || p.height < 48)
+    throw robot::ConfigError(where + ": need frames >= 2 and an image of at least 64x48");
+  if (j.contains("noise")) {
+    if (!j["noise"].is_boolean()) throw robot::ConfigError(where + ": 'noise' must be true or false");
+    p.noise = j["noise"].get<bool>();
+  }
+  p.pose_noise_m = number_field(j, "pose_noise_m", p.pose_noise_m, where);
+  p.pose_noise_deg = number_field(j, "pose_noise_deg", p.pose_noise_deg, where);
+  if (j.contains("llm")) {
+    p.llm = j["llm"];
+    try {
+      llm::llm_config_from_json(p.llm, where + ": llm");   // errors now, not in a worker
+    } catch (const std::exception& e) {
+      throw robot::ConfigError(e.what());
+    }
+  }
+  return p;
+}
+
+nlohmann::json to_json(const PipelineSettings& p) {
+  return {{"envelopes", to_string(p.envelopes)}, {"context", to_string(p.context)}, {"map_dir", p.map_dir},
+          {"fitter", p.fitter}, {"frames", p.frames}, {"width", p.width}, {"height", p.height}, {"noise", p.noise},
+          {"pose_noise_m", p.pose_noise_m}, {"pose_noise_deg", p.pose_noise_deg}, {"llm", p.llm}};
+}
+
+bool uses_scan(const PipelineSettings& p) { return p.envelopes == EnvelopeSource::kPerception; }
+
+std::string case_map_dir(const std::string& cases_dir, const std::string& scene, std::uint64_t seed) {
+  return cases_dir + "/" + underscored(scene) + "__" + std::to_string(seed) + "/map";
+}
+
+std::string case_context_path(const std::string& cases_dir, const std::string& scene, std::uint64_t seed,
+                              const std::string& held) {
+  return cases_dir + "/" + underscored(scene) + "__" + std::to_string(seed) + "/context__" + underscored(held) + ".json";
+}
+
+std::string prepare_case_map(const sim::SceneDescription& scene, const PipelineSettings& p,
+                             const std::string& cases_dir) {
+  const std::string map_dir = case_map_dir(cases_dir, scene.name, scene.seed);
+  if (fs::exists(map_dir + "/map.json")) return map_dir;
+  render::RenderSettings rs;
+  rs.width = p.width;
+  rs.height = p.height;
+  rs.frames = p.frames;
+  rs.seed = scene.seed;
+  rs.depth_noise = p.noise;
+  rs.pose_noise_m = p.noise ? p.pose_noise_m : 0.0;
+  rs.pose_noise_deg = p.noise ? p.pose_noise_deg : 0.0;
+  const std::string dataset_dir = fs::path(map_dir).parent_path().string() + "/dataset";
+  render::render_dataset(scene, rs, dataset_dir);
+  const auto dataset = perception::RgbdDataset::open(dataset_dir);
+  const auto inputs = perception::default_inputs(dataset);
+  const auto map = perception::map_dataset(dataset, *inputs.segmenter, *inputs.labeller);
+  perception::save_map(map, map_dir, {{"dataset", dataset_dir}, {"segmentation", inputs.description},
+                                      {"pipeline", to_json(p)}});
+  fs::remove_all(dataset_dir);   // the map is what the episodes need; the images are large
+  return map_dir;
+}
+
+std::vector<envelopes::ObjectPoints> case_objects(const sim::SceneDescription& scene, const PipelineSettings& p,
+                                                  const std::string& cases_dir, double surface_spacing_m,
+                                                  std::vector<std::string>* warnings) {
+  if (p.envelopes == EnvelopeSource::kGroundTruth) return ground_truth_objects(scene, surface_spacing_m);
+  const std::string dir = uses_scan(p) ? prepare_case_map(scene, p, cases_dir) : map_source_dir(p, cases_dir, scene);
+  const perception::MapResult map = perception::load_map(dir);
+  if (warnings)
+    for (const auto& w : map.warnings) warnings->push_back("map " + dir + ": " + w);
+  std::vector<envelopes::ObjectPoints> out;
+  for (const auto& o : map.objects) {
+    envelopes::ObjectPoints obj;
+    obj.name = underscored(o.label) + "_" + std::to_string(o.id);
+    obj.label = o.label;
+    obj.is_support = is_support_label(o.label);
+    perception::PointList cloud;
+    cloud.reserve(o.cloud.size());
+    for (const auto& pt : o.cloud) cloud.push_back(pt.cast<double>());
+    if (cloud.size() < 4) {
+      if (warnings) warnings->push_back("map " + dir + ": object " + obj.name + " has fewer than 4 points; no envelope");
+      continue;
+    }
+    for (auto& part : perception::split_into_parts(cloud)) {
+      if (part.size() < 4) continue;   // too small to fit alone: still covered by the bounding part below
+      obj.parts.push_back(std::move(part));
+    }
+    if (obj.parts.empty()) obj.parts.push_back(cloud);
+    out.push_back(std::move(obj));
+  }
+  return out;
+}
+
+context::SemanticContext case_context(const sim::SceneDescription& scene, const std::string& held,
+                                      const std::vector<envelopes::ObjectPoints>& objects, const PipelineSettings& p,
+                                      const std::string& cases_path, const std::string& cases_dir,
+                                      std::vector<std::string>* warnings) {
+  std::vector<std::string> labels;
+  for (const auto& o : objects)
+    if (std::find(labels.begin(), labels.end(), o.label) == labels.end()) labels.push_back(o.label);
+  if (p.context == ContextSource::kGroundTruth) return ground_truth_context(cases_path, held, labels);
+  const std::string path = case_context_path(cases_dir, scene.name, scene.seed, held);
+  if (!fs::exists(path)) {
+    const auto config = llm::llm_config_from_json(p.llm, "pipeline: llm");
+    core::make_directories(fs::path(path).parent_path().string());
+    core::write_file_atomic(path, llm::synth_context_json(config, {held, labels, scene.description}));
+  }
+  auto context = context::load_context(path);
+  if (warnings)
+    for (const auto& w : context.warnings) warnings->push_back("context " + path + ": " + w);
+  return context;
+}
+
+std::unique_ptr<envelopes::EnvelopeFitter> make_case_fitter(const PipelineSettings& p) {
+  const bool bounding = p.fitter == "bounding" || (p.fitter == "auto" && p.envelopes == EnvelopeSource::kGroundTruth);
+  if (bounding) return std::make_unique<envelopes::BoundingSuperquadricFitter>();
+  return std::make_unique<perception::CeresSuperquadricFitter>();
+}
+
+}  // namespace semsafe::runner
