@@ -39,12 +39,14 @@ bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t se
   // The slab around the dominant plane is one part (a keyboard with its edges, a table top);
   // what is left falls apart into connected pieces (the screen, the table legs).
   PointList slab, rest;
+  slab.reserve(pts.size());
   for (const auto& p : pts) (std::abs(plane.distance(p)) <= o.slab_m ? slab : rest).push_back(p);
   const size_t min_points =
       std::max<size_t>(static_cast<size_t>(o.min_part_points), static_cast<size_t>(o.min_part_fraction * pts.size()));
   if (slab.size() < min_points || rest.size() < static_cast<size_t>(o.min_part_points)) return false;
   std::vector<PointList> pieces = connected_components(rest, o.connect_radius_m);
-  std::vector<PointList> parts = {slab}, crumbs;
+  std::vector<PointList> parts, crumbs;
+  parts.push_back(std::move(slab));
   for (auto& piece : pieces)
     (piece.size() >= static_cast<size_t>(o.min_part_points) ? parts : crumbs).push_back(std::move(piece));
   if (parts.size() < 2 || static_cast<int>(parts.size()) > o.max_parts) return false;
@@ -75,14 +77,14 @@ bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t se
   return true;
 }
 
-void split_recursive(const PointList& pts, const PartSplitOptions& o, std::uint64_t seed, std::vector<PointList>& out,
+void split_recursive(PointList pts, const PartSplitOptions& o, std::uint64_t seed, std::vector<PointList>& out,
                      int depth) {
   std::vector<PointList> parts;
   if (depth < o.max_depth && try_split(pts, o, seed, parts)) {
-    for (size_t i = 0; i < parts.size(); ++i) split_recursive(parts[i], o, seed * 31 + i + 1, out, depth + 1);
+    for (size_t i = 0; i < parts.size(); ++i) split_recursive(std::move(parts[i]), o, seed * 31 + i + 1, out, depth + 1);
     return;
   }
-  out.push_back(pts);
+  out.push_back(std::move(pts));
 }
 
 }  // namespace
@@ -148,8 +150,14 @@ std::vector<PointList> connected_components(const PointList& points, double radi
     while (parent[static_cast<size_t>(c)] != c) c = parent[static_cast<size_t>(c)] = parent[static_cast<size_t>(parent[static_cast<size_t>(c)])];
     return c;
   };
+  // Connectivity is a property of cells: each cell is joined with its neighbours once, found from
+  // the first point in it.
   std::vector<std::int32_t> neighbours;
+  std::vector<char> joined(cells.size(), 0);
   for (size_t i = 0; i < points.size(); ++i) {
+    const auto c = static_cast<size_t>(cell_of[i]);
+    if (joined[c]) continue;
+    joined[c] = 1;
     cells.neighbour_cells(points[i].cast<float>(), neighbours);
     for (std::int32_t n : neighbours) {
       const std::int32_t a = root(cell_of[i]), b = root(n);
@@ -169,9 +177,125 @@ std::vector<PointList> connected_components(const PointList& points, double radi
   return out;
 }
 
+namespace {
+
+// Principal axes of the points (columns, largest variance first).
+Eigen::Matrix3d principal_axes(const PointList& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+  Eigen::Matrix3d out;
+  for (int c = 0; c < 3; ++c) out.col(c) = R.col(2 - c);
+  return out;
+}
+
+struct Tail {
+  double cut = 0.0;        // coordinate along the axis where the body begins
+  bool low_end = true;     // the tail is below the cut (else above)
+  double length_m = 0.0;
+};
+
+// The longest slender run at either end of the cloud along `axis` (unit), if any qualifies.
+bool find_tail(const PointList& pts, const Eigen::Vector3d& axis, const PartSplitOptions& o, Tail& tail) {
+  // Two directions perpendicular to the axis for the cross-section width.
+  const Eigen::Vector3d b = axis.unitOrthogonal(), c = axis.cross(b);
+  double lo = 1e300, hi = -1e300;
+  for (const auto& p : pts) lo = std::min(lo, axis.dot(p)), hi = std::max(hi, axis.dot(p));
+  const int bins = static_cast<int>(std::ceil((hi - lo) / o.slender_slice_m)) + 1;
+  if (bins < 3 || bins > 100000) return false;
+  struct Slice {
+    double b0 = 1e300, b1 = -1e300, c0 = 1e300, c1 = -1e300;
+    int n = 0;
+    double width() const { return n == 0 ? 0.0 : std::max(b1 - b0, c1 - c0); }
+  };
+  std::vector<Slice> slices(static_cast<size_t>(bins));
+  for (const auto& p : pts) {
+    Slice& s = slices[static_cast<size_t>(std::min(bins - 1, static_cast<int>((axis.dot(p) - lo) / o.slender_slice_m)))];
+    const double pb = b.dot(p), pc = c.dot(p);
+    s.b0 = std::min(s.b0, pb), s.b1 = std::max(s.b1, pb), s.c0 = std::min(s.c0, pc), s.c1 = std::max(s.c1, pc);
+    ++s.n;
+  }
+  bool found = false;
+  for (const bool low : {true, false}) {
+    // Slender slices from this end; the run ends at the first wide slice.
+    int run = 0, tail_points = 0;
+    double tail_width = 0.0;
+    for (int k = 0; k < bins; ++k) {
+      const Slice& s = slices[static_cast<size_t>(low ? k : bins - 1 - k)];
+      if (s.width() > o.slender_max_width_m) break;
+      ++run;
+      tail_points += s.n;
+      tail_width = std::max(tail_width, s.width());
+    }
+    if (run == bins || tail_points < o.slender_min_points) continue;
+    // Trailing empty slices belong to the gap before the body, not to the tail's length.
+    double body_width = 0.0;
+    int body_points = 0;
+    for (int k = run; k < bins; ++k) {
+      const Slice& s = slices[static_cast<size_t>(low ? k : bins - 1 - k)];
+      body_width = std::max(body_width, s.width());
+      body_points += s.n;
+    }
+    const double length = run * o.slender_slice_m;
+    if (length < o.slender_min_length_m || body_points < o.min_part_points ||
+        body_width < o.slender_body_ratio * std::max(tail_width, 0.5 * o.slender_slice_m))
+      continue;
+    if (found && length <= tail.length_m) continue;
+    found = true;
+    tail.low_end = low;
+    tail.cut = low ? lo + run * o.slender_slice_m : lo + (bins - run) * o.slender_slice_m;
+    tail.length_m = length;
+  }
+  return found;
+}
+
+}  // namespace
+
+TailSplit find_slender_tails(const PointList& points, const PartSplitOptions& o) {
+  TailSplit out;
+  out.body = points;
+  if (!o.split_slender_tails || static_cast<int>(points.size()) < o.min_part_points + o.slender_min_points) return out;
+  // Strings hang along gravity (world z); the principal axis covers other slender appendages.
+  const Eigen::Matrix3d P = principal_axes(points);
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(Eigen::Vector3d::UnitZ()), Eigen::Vector3d(P.col(0))}) {
+    // A tail at each end at most: a body with a string below and a stick above is two tails.
+    for (int end = 0; end < 2; ++end) {
+      Tail t;
+      if (!find_tail(out.body, axis, o, t)) break;
+      SlenderTail tail;
+      tail.outward = t.low_end ? Eigen::Vector3d(-axis) : axis;
+      PointList rest;
+      for (const auto& p : out.body) {
+        const double s = axis.dot(p);
+        ((t.low_end ? s < t.cut : s >= t.cut) ? tail.points : rest).push_back(p);
+      }
+      if (tail.points.size() < static_cast<size_t>(o.slender_min_points) || rest.size() < static_cast<size_t>(o.min_part_points))
+        break;
+      out.tails.push_back(std::move(tail));
+      out.body = std::move(rest);
+    }
+  }
+  return out;
+}
+
+PointList with_extended_free_end(const SlenderTail& tail, double extension_m, double slice_m) {
+  PointList out = tail.points;
+  if (!(extension_m > 0.0) || tail.points.empty()) return out;
+  double end = -1e300;
+  for (const auto& p : tail.points) end = std::max(end, tail.outward.dot(p));
+  for (const auto& p : tail.points)
+    if (tail.outward.dot(p) >= end - slice_m) out.push_back(p + extension_m * tail.outward);
+  return out;
+}
+
 std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options) {
+  TailSplit pieces = find_slender_tails(points, options);
   std::vector<PointList> parts;
-  split_recursive(points, options, options.seed, parts, 0);
+  split_recursive(std::move(pieces.body), options, options.seed, parts, 0);
+  for (auto& t : pieces.tails) parts.push_back(std::move(t.points));
   return parts;
 }
 
@@ -179,8 +303,12 @@ ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, con
                                    const SuperquadricFitOptions& fit) {
   if (points.size() < 4)
     throw std::invalid_argument("object envelope: needs at least 4 points, got " + std::to_string(points.size()));
+  TailSplit pieces = find_slender_tails(points, split);
+  std::vector<PointList> parts;
+  split_recursive(std::move(pieces.body), split, split.seed, parts, 0);
+  for (const auto& t : pieces.tails) parts.push_back(with_extended_free_end(t, split.slender_end_extension_m, split.slender_slice_m));
   ObjectEnvelope env;
-  for (const PointList& part : split_into_parts(points, split)) {
+  for (const PointList& part : parts) {
     SuperquadricFit f = fit_superquadric(part, margin_m, fit);
     env.max_growth_factor = std::max(env.max_growth_factor, f.growth_factor);
     env.max_growth_m = std::max(env.max_growth_m, f.max_growth_m);

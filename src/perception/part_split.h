@@ -29,6 +29,19 @@ struct PartSplitOptions {
   double max_volume_ratio = 0.6;
   int max_parts = 8;                  // per split
   int max_depth = 2;                  // splits of splits
+  // Slender tails (a balloon's string): along the world z axis or a principal axis, a run of slices
+  // at one end of the cloud whose cross-section is at most slender_max_width_m wide (empty slices,
+  // gaps in a thin string, count as slender), at least slender_min_length_m long, beside a body at
+  // least slender_body_ratio times wider, becomes a part of its own.
+  bool split_slender_tails = true;
+  double slender_slice_m = 0.02;
+  double slender_max_width_m = 0.05;
+  double slender_min_length_m = 0.08;
+  double slender_body_ratio = 2.5;
+  int slender_min_points = 8;
+  // Thin structures fade out of depth images before they end (a 4 mm string at 1.7 m is under a
+  // pixel at 320x240), so the envelope of a tail reaches this far beyond its last observed point.
+  double slender_end_extension_m = 0.1;
   std::uint64_t seed = 0;
 };
 
@@ -49,7 +62,22 @@ double principal_box_volume(const PointList& points);
 // that size touching).
 std::vector<PointList> connected_components(const PointList& points, double radius_m);
 
+struct SlenderTail {
+  PointList points;
+  Eigen::Vector3d outward = Eigen::Vector3d::UnitZ();   // unit, from the body toward the free end
+};
+struct TailSplit {
+  PointList body;
+  std::vector<SlenderTail> tails;
+};
+// Splits slender tails off the ends of the cloud (see PartSplitOptions); no tails when there is none.
+TailSplit find_slender_tails(const PointList& points, const PartSplitOptions& options = {});
+// The tail's points plus copies of those within one slice of its free end, moved extension_m
+// further out: what the tail's envelope has to enclose.
+PointList with_extended_free_end(const SlenderTail& tail, double extension_m, double slice_m);
+
 // Parts of the cloud (every input point in exactly one part); a single part when no split helps.
+// Slender tails are split off first, then the rest is split by planes.
 std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options = {});
 
 struct ObjectEnvelope {
@@ -59,8 +87,8 @@ struct ObjectEnvelope {
   double max_growth_m = 0.0;
 };
 
-// split_into_parts, then one conservative Ceres fit per part. Throws std::invalid_argument for
-// fewer than 4 points.
+// split_into_parts, then one conservative Ceres fit per part (a slender tail's with its free end
+// extended, see PartSplitOptions). Throws std::invalid_argument for fewer than 4 points.
 ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, const PartSplitOptions& split = {},
                                    const SuperquadricFitOptions& fit = {});
 

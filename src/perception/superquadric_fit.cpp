@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -72,80 +73,137 @@ struct LocalFit {
   int iterations = 0;
 };
 
-LocalFit solve_from(const Start& start, const std::vector<Eigen::Vector3d>& fit_points,
-                    const SuperquadricFitOptions& o, int passes) {
-  // Bounds around the principal-axes box of the points (see detail::FitBounds for why).
-  detail::FitBounds bd;
-  const Eigen::Vector3d half = start.scale;
-  const Eigen::Vector3d slack = Eigen::Vector3d::Constant(o.bound_slack_m);
-  bd.center_lo = start.center_local - o.center_bound_ratio * half - slack;
-  bd.center_hi = start.center_local + o.center_bound_ratio * half + slack;
-  bd.scale_lo = Eigen::Vector3d::Constant(o.scale_min_m);
-  bd.scale_hi = (o.scale_bound_ratio * half + slack).cwiseMax(2.0 * o.scale_min_m).cwiseMin(o.scale_max_m);
-  bd.eps_lo = o.eps_min;
-  bd.eps_hi = o.eps_max;
-  double gamma[3], alpha[3], w[3] = {0.0, 0.0, 0.0};
-  for (int i = 0; i < 3; ++i) {
-    gamma[i] = detail::unsquash(bd.center_lo(i), bd.center_hi(i), start.center_local(i));
-    alpha[i] = detail::unsquash(bd.scale_lo(i), bd.scale_hi(i), std::min(start.scale(i), bd.scale_hi(i)));
+// One Levenberg-Marquardt fit from one start, resumable: the starts are first run briefly, and
+// only the most promising one is run to convergence (a third of the iterations of running all).
+class StartSolve {
+ public:
+  StartSolve(const Start& start, const std::vector<Eigen::Vector3d>& fit_points, const SuperquadricFitOptions& o)
+      : start_(start), o_(o) {
+    // Bounds around the principal-axes box of the points (see detail::FitBounds for why).
+    const Eigen::Vector3d half = start.scale;
+    const Eigen::Vector3d slack = Eigen::Vector3d::Constant(o.bound_slack_m);
+    bd_.center_lo = start.center_local - o.center_bound_ratio * half - slack;
+    bd_.center_hi = start.center_local + o.center_bound_ratio * half + slack;
+    bd_.scale_lo = Eigen::Vector3d::Constant(o.scale_min_m);
+    bd_.scale_hi = (o.scale_bound_ratio * half + slack).cwiseMax(2.0 * o.scale_min_m).cwiseMin(o.scale_max_m);
+    bd_.eps_lo = o.eps_min;
+    bd_.eps_hi = o.eps_max;
+    for (int i = 0; i < 3; ++i) {
+      gamma_[i] = detail::unsquash(bd_.center_lo(i), bd_.center_hi(i), start.center_local(i));
+      alpha_[i] = detail::unsquash(bd_.scale_lo(i), bd_.scale_hi(i), std::min(start.scale(i), bd_.scale_hi(i)));
+    }
+    const double eps0 = 0.5 * (o.eps_min + o.eps_max);
+    theta_[0] = theta_[1] = detail::unsquash(o.eps_min, o.eps_max, eps0);
+    std::vector<Eigen::Vector3d> local;
+    local.reserve(fit_points.size());
+    for (const auto& p : fit_points) local.push_back(start.R0.transpose() * p);
+    residuals_ = new detail::SurfaceResiduals(std::move(local), o.huber_m, bd_);
+    problem_.AddResidualBlock(residuals_, nullptr, gamma_, w_, alpha_, theta_);
   }
-  const double eps0 = 0.5 * (o.eps_min + o.eps_max);
-  double theta[2] = {detail::unsquash(o.eps_min, o.eps_max, eps0), detail::unsquash(o.eps_min, o.eps_max, eps0)};
-  std::vector<Eigen::Vector3d> local;
-  local.reserve(fit_points.size());
-  for (const auto& p : fit_points) local.push_back(start.R0.transpose() * p);
-  ceres::Problem problem;
-  auto* residuals = new detail::SurfaceResiduals(std::move(local), o.huber_m, bd);
-  problem.AddResidualBlock(residuals, nullptr, gamma, w, alpha, theta);
-  const double* params[4] = {gamma, w, alpha, theta};
-  ceres::Solver::Options options;
-  options.minimizer_type = ceres::TRUST_REGION;
-  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = o.max_iterations;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  options.function_tolerance = 1e-5;
-  options.parameter_tolerance = 1e-5;
-  // Passes: the distance normalisation 1/|grad F| is frozen within a solve and refreshed at
-  // the first solution (a fixed-point iteration; the second pass converges in a few steps).
-  ceres::Solver::Summary summary;
-  int iterations = 0;
-  for (int pass = 0; pass < passes; ++pass) {
-    residuals->set_weights(residuals->gradient_weights(params));
-    ceres::Solve(options, &problem, &summary);
-    iterations += static_cast<int>(summary.iterations.size());
+  StartSolve(const StartSolve&) = delete;
+  StartSolve& operator=(const StartSolve&) = delete;
+
+  // Passes: the distance normalisation 1/|grad F| is frozen within a solve and refreshed at the
+  // previous solution (a fixed-point iteration; a second pass converges in a few steps).
+  void run(int passes, int max_iterations) {
+    ceres::Solver::Options options;
+    options.minimizer_type = ceres::TRUST_REGION;
+    options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;   // 11 parameters: the normal equations are tiny
+    options.max_num_iterations = max_iterations;
+    options.num_threads = 1;
+    options.logging_type = ceres::SILENT;
+    options.minimizer_progress_to_stdout = false;
+    options.function_tolerance = 1e-5;
+    options.parameter_tolerance = 1e-5;
+    const double* params[4] = {gamma_, w_, alpha_, theta_};
+    for (int pass = 0; pass < passes; ++pass) {
+      residuals_->set_weights(residuals_->gradient_weights(params));
+      ceres::Solver::Summary summary;
+      ceres::Solve(options, &problem_, &summary);
+      iterations_ += static_cast<int>(summary.iterations.size());
+      cost_ = summary.final_cost;
+    }
   }
 
-  LocalFit fit;
-  Eigen::Matrix3d Rw;
-  ceres::AngleAxisToRotationMatrix(w, ceres::ColumnMajorAdapter3x3(Rw.data()));
-  fit.sq.rotation = start.R0 * Rw;
-  Eigen::Vector3d center_local;
-  for (int i = 0; i < 3; ++i) {
-    center_local(i) = detail::squash(bd.center_lo(i), bd.center_hi(i), gamma[i]);
-    fit.sq.scale(i) = detail::squash(bd.scale_lo(i), bd.scale_hi(i), alpha[i]);
+  double cost() const { return std::isfinite(cost_) ? cost_ : 1e300; }
+
+  LocalFit result() const {
+    LocalFit fit;
+    Eigen::Matrix3d Rw;
+    ceres::AngleAxisToRotationMatrix(w_, ceres::ColumnMajorAdapter3x3(Rw.data()));
+    fit.sq.rotation = start_.R0 * Rw;
+    Eigen::Vector3d center_local;
+    for (int i = 0; i < 3; ++i) {
+      center_local(i) = detail::squash(bd_.center_lo(i), bd_.center_hi(i), gamma_[i]);
+      fit.sq.scale(i) = detail::squash(bd_.scale_lo(i), bd_.scale_hi(i), alpha_[i]);
+    }
+    fit.sq.center = start_.R0 * center_local;
+    fit.sq.eps1 = detail::squash(o_.eps_min, o_.eps_max, theta_[0]);
+    fit.sq.eps2 = detail::squash(o_.eps_min, o_.eps_max, theta_[1]);
+    fit.cost = cost();
+    fit.iterations = iterations_;
+    if (!fit.sq.center.allFinite() || !fit.sq.rotation.allFinite()) fit.cost = 1e300;
+    return fit;
   }
-  fit.sq.center = start.R0 * center_local;
-  fit.sq.eps1 = detail::squash(o.eps_min, o.eps_max, theta[0]);
-  fit.sq.eps2 = detail::squash(o.eps_min, o.eps_max, theta[1]);
-  fit.cost = summary.final_cost;
-  fit.iterations = iterations;
-  if (!fit.sq.center.allFinite() || !fit.sq.rotation.allFinite() || !std::isfinite(fit.cost)) fit.cost = 1e300;
-  return fit;
-}
+
+ private:
+  Start start_;
+  SuperquadricFitOptions o_;
+  detail::FitBounds bd_;
+  double gamma_[3], w_[3] = {0.0, 0.0, 0.0}, alpha_[3], theta_[2];
+  detail::SurfaceResiduals* residuals_ = nullptr;   // owned by problem_
+  ceres::Problem problem_;
+  double cost_ = 1e300;
+  int iterations_ = 0;
+};
 
 std::vector<Eigen::Vector3d> fit_subset(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitOptions& o) {
   if (static_cast<int>(points.size()) <= o.max_fit_points) return points;
+  // A partial Fisher-Yates shuffle: only the first max_fit_points positions are drawn.
   std::vector<size_t> idx(points.size());
   std::iota(idx.begin(), idx.end(), 0);
   std::mt19937_64 rng(o.seed);
-  std::shuffle(idx.begin(), idx.end(), rng);
   std::vector<Eigen::Vector3d> subset;
   subset.reserve(static_cast<size_t>(o.max_fit_points));
-  for (int i = 0; i < o.max_fit_points; ++i) subset.push_back(points[idx[static_cast<size_t>(i)]]);
+  for (size_t i = 0; i < static_cast<size_t>(o.max_fit_points); ++i) {
+    std::swap(idx[i], idx[std::uniform_int_distribution<size_t>(i, idx.size() - 1)(rng)]);
+    subset.push_back(points[idx[i]]);
+  }
   return subset;
+}
+
+// Principal-axes half-extents of a large flat or a slender part (see SuperquadricFitOptions).
+bool is_box_shaped(const Eigen::Vector3d& half, const SuperquadricFitOptions& o) {
+  Eigen::Vector3d h = half;
+  std::sort(h.data(), h.data() + 3);
+  const bool large_flat = o.box_min_half_extent_m > 0.0 && h(1) >= o.box_min_half_extent_m && h(0) <= o.box_max_flatness * h(1);
+  const bool slender = o.box_max_slenderness > 0.0 && h(1) <= o.box_max_slenderness * h(2);
+  return large_flat || slender;
+}
+
+LocalFit fit_lm(const Start& base, const std::vector<Eigen::Vector3d>& subset, const SuperquadricFitOptions& options) {
+  // Each start gets a short first pass; the best one is then refined to convergence.
+  std::vector<std::unique_ptr<StartSolve>> starts;
+  const int first_axis = options.try_all_axes ? 0 : 2;
+  for (int axis = first_axis; axis < 3; ++axis) {
+    starts.push_back(std::make_unique<StartSolve>(permuted(base, axis), subset, options));
+    if (3 - first_axis > 1) starts.back()->run(1, options.trial_iterations);
+  }
+  StartSolve* chosen = starts.front().get();
+  for (const auto& st : starts)
+    if (st->cost() < chosen->cost()) chosen = st.get();
+  chosen->run(2, options.max_iterations);
+  LocalFit best = chosen->result();
+  if (!(best.cost < 1e300)) {
+    // Every start diverged: fall back to the principal-axes box, which is still a valid envelope shape.
+    best.sq.rotation = base.R0;
+    best.sq.center = base.R0 * base.center_local;
+    best.sq.scale = base.scale;
+    best.sq.eps1 = best.sq.eps2 = options.eps_min;
+  }
+
+  return best;
 }
 
 }  // namespace
@@ -168,27 +226,82 @@ double radial_distance(const Superquadric& sq, const Eigen::Vector3d& x) {
   return F > 0.0 ? r * (1.0 - 1.0 / F) : -sq.scale.minCoeff();
 }
 
+namespace {
+
+// The points that may lie outside sq (eps <= 1, so sq is convex): the points are binned into cells
+// of a grid in sq's frame, and a cell whose points' bounding box has all 8 corners inside (with a
+// 1e-6 safety factor) holds only inside points, by convexity. Large clouds hug the surface of a
+// fitted shape in few cells, so most of the exact (pow-heavy) tests are skipped.
+std::vector<Eigen::Vector3d> points_not_surely_inside(const Superquadric& sq, const std::vector<Eigen::Vector3d>& points) {
+  constexpr size_t kMinPoints = 1000;   // below this the exact test of every point is cheaper
+  if (points.size() < kMinPoints || sq.eps1 > 1.0 || sq.eps2 > 1.0) return points;
+  std::vector<Eigen::Vector3f> local(points.size());
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
+  const Eigen::Matrix3d Rt = sq.rotation.transpose();
+  for (size_t i = 0; i < points.size(); ++i) {
+    local[i] = (Rt * (points[i] - sq.center)).cast<float>();
+    lo = lo.cwiseMin(local[i]);
+    hi = hi.cwiseMax(local[i]);
+  }
+  // About 16 points per cell, at most 32 cells along an axis.
+  const Eigen::Vector3f extent = (hi - lo).cwiseMax(1e-6f);
+  const float cell = std::max(std::cbrt(extent.prod() * 16.0f / static_cast<float>(points.size())), extent.maxCoeff() / 32.0f);
+  Eigen::Vector3i dims;
+  for (int a = 0; a < 3; ++a) dims(a) = std::max(1, static_cast<int>(std::ceil(extent(a) / cell)));
+  struct Box {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
+    bool inside = false;
+  };
+  std::vector<Box> boxes(static_cast<size_t>(dims.prod()));
+  std::vector<std::int32_t> cell_of(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    int idx = 0;
+    for (int a = 2; a >= 0; --a)
+      idx = idx * dims(a) + std::clamp(static_cast<int>((local[i](a) - lo(a)) / cell), 0, dims(a) - 1);
+    cell_of[i] = idx;
+    boxes[static_cast<size_t>(idx)].lo = boxes[static_cast<size_t>(idx)].lo.cwiseMin(local[i]);
+    boxes[static_cast<size_t>(idx)].hi = boxes[static_cast<size_t>(idx)].hi.cwiseMax(local[i]);
+  }
+  Superquadric at_origin = sq;
+  at_origin.center.setZero();
+  at_origin.rotation.setIdentity();
+  for (Box& b : boxes) {
+    if (b.lo.x() > b.hi.x()) continue;   // empty
+    // Float rounding of the local coordinates is covered by padding the box by 1e-6 m.
+    const Eigen::Vector3d blo = b.lo.cast<double>().array() - 1e-6, bhi = b.hi.cast<double>().array() + 1e-6;
+    b.inside = true;
+    for (int corner = 0; corner < 8 && b.inside; ++corner) {
+      const Eigen::Vector3d c((corner & 1) ? bhi.x() : blo.x(), (corner & 2) ? bhi.y() : blo.y(), (corner & 4) ? bhi.z() : blo.z());
+      b.inside = scale_factor_to_contain(at_origin, c) < 1.0 - 1e-6;
+    }
+  }
+  std::vector<Eigen::Vector3d> out;
+  for (size_t i = 0; i < points.size(); ++i)
+    if (!boxes[static_cast<size_t>(cell_of[i])].inside) out.push_back(points[i]);
+  return out;
+}
+
+}  // namespace
+
 SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, double margin_m,
                                  const SuperquadricFitOptions& options) {
   check_points(points, margin_m);
   const std::vector<Eigen::Vector3d> subset = fit_subset(points, options);
-  const Start base = principal_start(subset, options.scale_min_m);
+  // Principal axes of every point (O(n), cheap beside the fit): a 200-point subset tilts a box's axes.
+  const Start base = principal_start(points, options.scale_min_m);
+  SuperquadricFit out;
   LocalFit best;
-  best.cost = std::numeric_limits<double>::infinity();
-  const int first_axis = options.try_all_axes ? 0 : 2;
-  for (int axis = first_axis; axis < 3; ++axis) {
-    LocalFit f = solve_from(permuted(base, axis), subset, options, 2);
-    if (f.cost < best.cost) best = f;
-  }
-  if (!std::isfinite(best.cost)) {
-    // Every start diverged: fall back to the principal-axes box, which is still a valid envelope shape.
+  if (is_box_shaped(base.scale, options)) {
+    // The box of every point along the principal axes: the growth then only has to cover the
+    // rounding of the eps_min corners.
     best.sq.rotation = base.R0;
     best.sq.center = base.R0 * base.center_local;
     best.sq.scale = base.scale;
     best.sq.eps1 = best.sq.eps2 = options.eps_min;
+    out.box_fit = true;
+  } else {
+    best = fit_lm(base, subset, options);
   }
-
-  SuperquadricFit out;
   out.raw = best.sq;
   out.iterations = best.iterations;
   double sum_sq = 0.0;
@@ -202,7 +315,7 @@ SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, dou
   // Growing only enlarges the set, so only points outside raw need checking.
   double s = 1.0;
   std::vector<Eigen::Vector3d> outside;
-  for (const auto& p : points) {
+  for (const auto& p : points_not_surely_inside(out.raw, points)) {
     const double f = scale_factor_to_contain(out.raw, p);
     if (f >= 1.0 - 1e-9 || out.raw.inside_outside(p) > 1.0) outside.push_back(p);
     s = std::max(s, f);

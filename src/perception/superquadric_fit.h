@@ -25,6 +25,15 @@ struct SuperquadricFitOptions {
   // m +- (center_bound_ratio h + slack), half-extents up to scale_bound_ratio h + slack.
   double center_bound_ratio = 0.5, scale_bound_ratio = 1.3, bound_slack_m = 0.005;
   bool try_all_axes = true;        // also start with the superquadric z axis on each principal axis
+  int trial_iterations = 8;        // LM iterations of each start before the best is refined
+  // Large flat parts (a table top, a counter) and slender ones (a string, a table leg) are fitted
+  // as their principal-axes box (eps_min) without LM: large flat when the two larger half-extents
+  // are >= box_min_half_extent_m and the smallest <= box_max_flatness times the middle one (0
+  // disables); slender when the two smaller are <= box_max_slenderness times the largest (0
+  // disables): the LM fit of a nearly one-dimensional cloud is ill-posed.
+  double box_min_half_extent_m = 0.25;
+  double box_max_flatness = 0.25;
+  double box_max_slenderness = 0.15;
   std::uint64_t seed = 0;
 };
 
@@ -35,7 +44,8 @@ struct SuperquadricFit {
   double growth_factor = 1.0;        // largest enclosing.scale / raw.scale over the axes, >= 1
   double max_growth_m = 0.0;         // largest half-extent increase from raw to enclosing, m
   double rms_residual_m = 0.0;       // RMS radial distance of the fitted points to raw, m (a bound on the Euclidean one)
-  int iterations = 0;                // LM iterations of the chosen start
+  int iterations = 0;                // LM iterations of the chosen start (0 for a box fit)
+  bool box_fit = false;              // raw is the principal-axes box (large flat or slender part), not an LM fit
 };
 
 // Throws std::invalid_argument for fewer than 4 points, non-finite coordinates or a negative margin.

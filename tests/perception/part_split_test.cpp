@@ -37,6 +37,27 @@ Laptop make_laptop(std::mt19937_64& rng) {
   return l;
 }
 
+struct Balloon {
+  Points body, string;
+  Points all() const {
+    Points p = body;
+    p.insert(p.end(), string.begin(), string.end());
+    return p;
+  }
+};
+
+// An ellipsoid body with a string hanging below it, observed as a noisy dotted line with a gap
+// (thin structures come and go in depth images).
+Balloon make_balloon(std::mt19937_64& rng) {
+  Balloon b;
+  b.body = testing::sample_ellipsoid({0.11, 0.11, 0.135}, testing::make_pose({0.5, 0.2, 0.72}), 2500, rng);
+  for (double z = 0.10; z < 0.58; z += 0.01)
+    if (z < 0.2 || z > 0.32) b.string.emplace_back(0.5, 0.2, z);
+  testing::add_noise(b.body, 0.002, rng);
+  testing::add_noise(b.string, 0.004, rng);
+  return b;
+}
+
 TEST(PartSplit, LaptopLikeLShapeSplitsIntoKeyboardAndScreen) {
   std::mt19937_64 rng(11);
   const Laptop laptop = make_laptop(rng);
@@ -86,10 +107,61 @@ TEST(PartSplit, ConvexShapesStayInOnePart) {
 
 TEST(PartSplit, EveryPointLandsInExactlyOnePart) {
   std::mt19937_64 rng(14);
-  const Points pts = make_laptop(rng).all();
-  size_t total = 0;
-  for (const auto& part : split_into_parts(pts)) total += part.size();
-  EXPECT_EQ(total, pts.size());
+  for (const Points& pts : {make_laptop(rng).all(), make_balloon(rng).all()}) {
+    size_t total = 0;
+    for (const auto& part : split_into_parts(pts)) total += part.size();
+    EXPECT_EQ(total, pts.size());
+  }
+}
+
+TEST(PartSplit, HangingStringBecomesASlenderPartOfItsOwn) {
+  std::mt19937_64 rng(16);
+  const Balloon balloon = make_balloon(rng);
+  const auto parts = split_into_parts(balloon.all());
+  ASSERT_EQ(parts.size(), 2u);
+  // The string part holds the string's points (and none of the body's): all near the vertical line.
+  const auto& string_part = parts[0].size() < parts[1].size() ? parts[0] : parts[1];
+  EXPECT_EQ(string_part.size(), balloon.string.size());
+  for (const auto& p : string_part) EXPECT_LT(Eigen::Vector2d(p.x() - 0.5, p.y() - 0.2).norm(), 0.03);
+}
+
+TEST(PartSplit, UniformlyThinStickHasNoTail) {
+  std::mt19937_64 rng(17);
+  Points stick = testing::sample_cylinder(0.008, 0.2, testing::make_pose({0, 0, 0.2}), 0.005);
+  testing::add_noise(stick, 0.0015, rng);
+  const TailSplit split = find_slender_tails(stick);
+  EXPECT_TRUE(split.tails.empty());
+  EXPECT_EQ(split.body.size(), stick.size());
+}
+
+TEST(PartSplit, StringEnvelopeIsSlenderAndReachesBeyondTheLastObservedPoint) {
+  std::mt19937_64 rng(18);
+  const Balloon balloon = make_balloon(rng);
+  const ObjectEnvelope env = fit_object_envelope(balloon.all(), 0.0);
+  ASSERT_EQ(env.parts.size(), 2u);
+  const auto& body = env.parts[0].volume() > env.parts[1].volume() ? env.parts[0] : env.parts[1];
+  const auto& string = env.parts[0].volume() > env.parts[1].volume() ? env.parts[1] : env.parts[0];
+  // Slender: a small fraction of the body's volume, though almost three times as long.
+  EXPECT_LT(string.volume(), 0.1 * body.volume());
+  // The free end is extended (slender_end_extension_m = 0.1): 5 cm below the lowest string point
+  // (z = 0.1) is still inside; 20 cm below is not.
+  EXPECT_LE(string.inside_outside({0.5, 0.2, 0.05}), 1.0);
+  EXPECT_GT(string.inside_outside({0.5, 0.2, -0.1}), 1.0);
+  for (const auto& p : balloon.all()) ASSERT_TRUE(body.inside_outside(p) <= 1.0 || string.inside_outside(p) <= 1.0);
+}
+
+TEST(PartSplit, StringSplitMakesTheBalloonEnvelopeMuchTighter) {
+  std::mt19937_64 rng(19);
+  const Points pts = make_balloon(rng).all();
+  PartSplitOptions no_tails;
+  no_tails.split_slender_tails = false;
+  const ObjectEnvelope with = fit_object_envelope(pts, 0.02);
+  const ObjectEnvelope without = fit_object_envelope(pts, 0.02, no_tails);
+  double with_volume = 0.0;
+  for (const auto& part : with.parts) with_volume += part.volume();
+  double without_volume = 0.0;
+  for (const auto& part : without.parts) without_volume += part.volume();
+  EXPECT_LT(with_volume, 0.7 * without_volume);
 }
 
 TEST(PartSplit, RansacPlaneFindsTheDominantPlane) {
