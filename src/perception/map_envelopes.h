@@ -1,5 +1,5 @@
 // Superquadric envelopes for every object of a map: part splitting and conservative Ceres fits,
-// with a bounding-box fallback (and a warning) for objects too small to fit.
+// with the envelope stage's bounding fitter (and a warning) for objects too small or failing to fit.
 #pragma once
 
 #include "perception/object_map.h"
@@ -15,10 +15,9 @@ struct EnvelopeOptions {
 };
 
 // Fills object.envelope and object.envelope_stats for every object of the map; never leaves an
-// object without an envelope.
+// object without an envelope: one with fewer than 4 points, or whose fit throws, gets the
+// envelopes::BoundingSuperquadricFitter box around its points (margin balls included), with a
+// warning naming it. Throws std::invalid_argument for an object without any point.
 void fit_map_envelopes(MapResult& map, const EnvelopeOptions& options = {});
-
-// The axis-aligned box superquadric (eps 0.1) around the points, grown to enclose them, inflated.
-geometry::Superquadric bounding_box_envelope(const Cloud& points, double margin_m);
 
 }  // namespace semsafe::perception

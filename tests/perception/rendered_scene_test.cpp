@@ -3,6 +3,8 @@
 // margin) — the property the safety filter relies on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "dataset_files.h"
 #include "perception/pipeline.h"
 #include "perception/scene_truth.h"
@@ -68,6 +70,45 @@ TEST_P(RenderedTabletop, EnvelopesCoverEveryObjectOnTheTable) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, RenderedTabletop, ::testing::Values("books", "laptop_books", "balloons_towel"));
+
+const ObjectMetrics& metrics_of(const MapMetrics& m, const std::string& name) {
+  for (const auto& o : m.objects)
+    if (o.name == name) return o;
+  throw std::runtime_error("no metrics for " + name);
+}
+
+TEST(RenderedBalloons, EachBalloonStringGetsASlenderPartOfItsOwn) {
+  const RenderedMap& r = rendered("balloons_towel");
+  int balloons = 0;
+  for (const auto& o : r.map.objects) {
+    if (o.label != "balloon") continue;
+    ++balloons;
+    ASSERT_GE(o.envelope.size(), 2u);
+    // Slender: the middle half-extent is under a third of the longest, margin included.
+    int slender = 0;
+    for (const auto& part : o.envelope) {
+      Eigen::Vector3d h = part.scale;
+      std::sort(h.data(), h.data() + 3);
+      slender += h(1) < h(2) / 3.0 ? 1 : 0;
+    }
+    EXPECT_EQ(slender, 1) << "balloon " << o.id;
+  }
+  EXPECT_EQ(balloons, 2);
+}
+
+TEST(RenderedBalloons, StringPartsMakeTheBalloonEnvelopesTighterAndKeepFullCoverage) {
+  const RenderedMap& r = rendered("balloons_towel");
+  MapResult without = r.map;
+  EnvelopeOptions no_tails;
+  no_tails.split.split_slender_tails = false;
+  fit_map_envelopes(without, no_tails);
+  const MapMetrics m_without = evaluate_map(without, truth_from_scene(r.scene));
+  for (const std::string name : {"balloon_1", "balloon_2"}) {
+    const ObjectMetrics& with = metrics_of(r.metrics, name);
+    EXPECT_DOUBLE_EQ(with.coverage, 1.0) << name;
+    EXPECT_LT(with.tightness, 0.8 * metrics_of(m_without, name).tightness) << name;
+  }
+}
 
 }  // namespace
 }  // namespace semsafe::perception
