@@ -245,19 +245,33 @@ TEST_F(BadEpisode, EmptyStepLogIsAnError) {
   EXPECT_NE(msg.find("steps.jsonl: no steps"), std::string::npos) << msg;
 }
 
-TEST_F(BadEpisode, MissingConfigNamesTheFile) {
-  const std::string dir = tmp->file("no_config");
-  fs::copy(episode, dir, fs::copy_options::recursive);
-  fs::remove(dir + "/config.json");
-  const std::string msg = message_of(dir, tmp->file("no_config.mp4"));
-  EXPECT_NE(msg.find(dir + "/config.json"), std::string::npos) << msg;
+// These need no episode: the options and config.json are checked first.
+std::string message_of(const std::string& dir, const std::string& out) { return BadEpisode::message_of(dir, out); }
+
+TEST(BadVideoInput, MissingConfigNamesTheFile) {
+  test::TempDir tmp;
+  const std::string msg = message_of(tmp.path(), tmp.file("v.mp4"));
+  EXPECT_NE(msg.find(tmp.path() + "/config.json"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(tmp.file("v.mp4")));
 }
 
-TEST_F(BadEpisode, OutputOtherThanMp4IsRefused) {
-  const std::string out = tmp->file("video.avi");
-  const std::string msg = message_of(episode, out);
+TEST(BadVideoInput, OutputOtherThanMp4IsRefused) {
+  test::TempDir tmp;
+  const std::string msg = message_of(tmp.path(), tmp.file("video.avi"));
   EXPECT_NE(msg.find(".mp4"), std::string::npos) << msg;
-  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(tmp.file("video.avi")));
+}
+
+TEST(BadVideoInput, OddFrameSizeIsRefused) {
+  test::TempDir tmp;
+  VideoOptions o = small();
+  o.width = 321;
+  try {
+    write_episode_video(tmp.path(), tmp.file("v.mp4"), o);
+    FAIL() << "no error";
+  } catch (const VideoError& e) {
+    EXPECT_NE(std::string(e.what()).find("321x240"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
