@@ -52,7 +52,10 @@ EpisodeIdentity read_identity(const std::string& path) {
   id.filter = string_field(j, "filter", path);
   if (!j.contains("seed") || !j["seed"].is_number_unsigned()) throw VideoError(path + ": 'seed' must be a non-negative integer");
   id.seed = j["seed"].get<std::uint64_t>();
-  id.monitor = j.value("monitor", false);
+  if (j.contains("monitor")) {
+    if (!j["monitor"].is_boolean()) throw VideoError(path + ": 'monitor' must be true or false");
+    id.monitor = j["monitor"].get<bool>();
+  }
   if (j.contains("robot") && j["robot"].is_object()) {
     const auto& r = j["robot"];
     if (r.contains("control_rate_hz") && r["control_rate_hz"].is_number())
