@@ -12,24 +12,48 @@
 namespace semsafe::perception {
 namespace {
 
-Plane plane_through(const PointList& pts, const std::vector<size_t>& idx) {
+// Mean and covariance (unnormalised) in one pass: the split runs them over large clouds many times.
+struct Moments {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (size_t i : idx) mean += pts[i];
-  mean /= static_cast<double>(idx.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (size_t i : idx) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  Plane p;
-  p.normal = eig.eigenvectors().col(0);   // smallest eigenvalue
-  p.offset = -p.normal.dot(mean);
-  return p;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  size_t n = 0;
+};
+
+template <class Keep>
+Moments moments_of(const PointList& pts, Keep keep) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  Moments m;
+  if (pts.empty()) return m;
+  const Eigen::Vector3d ref = pts.front();   // shifted sums keep the cancellation small
+  for (const auto& p : pts) {
+    if (!keep(p)) continue;
+    const Eigen::Vector3d d = p - ref;
+    sum += d;
+    xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z();
+    yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
+    ++m.n;
+  }
+  if (m.n == 0) return m;
+  const Eigen::Vector3d c = sum / static_cast<double>(m.n);
+  m.mean = ref + c;
+  m.scatter << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  m.scatter -= static_cast<double>(m.n) * c * c.transpose();
+  return m;
 }
 
-std::vector<size_t> inliers_of(const PointList& pts, const Plane& plane, double threshold) {
-  std::vector<size_t> in;
-  for (size_t i = 0; i < pts.size(); ++i)
-    if (std::abs(plane.distance(pts[i])) <= threshold) in.push_back(i);
-  return in;
+Moments moments_of(const PointList& pts) {
+  return moments_of(pts, [](const Eigen::Vector3d&) { return true; });
+}
+
+// Least-squares plane through the points within threshold of `plane`.
+Plane refit_plane(const PointList& pts, const Plane& plane, double threshold) {
+  const Moments m = moments_of(pts, [&](const Eigen::Vector3d& p) { return std::abs(plane.distance(p)) <= threshold; });
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.scatter);
+  Plane out;
+  out.normal = eig.eigenvectors().col(0);   // smallest eigenvalue
+  out.offset = -out.normal.dot(m.mean);
+  return out;
 }
 
 bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t seed, std::vector<PointList>& out) {
@@ -38,12 +62,15 @@ bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t se
   if (!found) return false;
   // The slab around the dominant plane is one part (a keyboard with its edges, a table top);
   // what is left falls apart into connected pieces (the screen, the table legs).
-  PointList slab, rest;
-  slab.reserve(pts.size());
-  for (const auto& p : pts) (std::abs(plane.distance(p)) <= o.slab_m ? slab : rest).push_back(p);
+  size_t in_slab = 0;
+  for (const auto& p : pts) in_slab += std::abs(plane.distance(p)) <= o.slab_m ? 1 : 0;
   const size_t min_points =
       std::max<size_t>(static_cast<size_t>(o.min_part_points), static_cast<size_t>(o.min_part_fraction * pts.size()));
-  if (slab.size() < min_points || rest.size() < static_cast<size_t>(o.min_part_points)) return false;
+  if (in_slab < min_points || pts.size() - in_slab < static_cast<size_t>(o.min_part_points)) return false;
+  PointList slab, rest;
+  slab.reserve(in_slab);
+  rest.reserve(pts.size() - in_slab);
+  for (const auto& p : pts) (std::abs(plane.distance(p)) <= o.slab_m ? slab : rest).push_back(p);
   std::vector<PointList> pieces = connected_components(rest, o.connect_radius_m);
   std::vector<PointList> parts, crumbs;
   parts.push_back(std::move(slab));
@@ -117,22 +144,17 @@ Plane fit_plane_ransac(const PointList& points, double threshold_m, int iteratio
     if (count > best_count) best_count = count, best = cand;
   }
   if (best_count < 3) return best;
-  const auto in = inliers_of(points, best, threshold_m);
   found = true;
-  return plane_through(points, in);
+  return refit_plane(points, best, threshold_m);
 }
 
 double principal_box_volume(const PointList& points) {
   if (points.size() < 2) return 0.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
-  const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+  const Moments m = moments_of(points);
+  const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m.scatter).eigenvectors();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   for (const auto& p : points) {
-    const Eigen::Vector3d q = R.transpose() * (p - mean);
+    const Eigen::Vector3d q = R.transpose() * p;
     lo = lo.cwiseMin(q);
     hi = hi.cwiseMax(q);
   }
@@ -181,12 +203,7 @@ namespace {
 
 // Principal axes of the points (columns, largest variance first).
 Eigen::Matrix3d principal_axes(const PointList& points) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
-  const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+  const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(moments_of(points).scatter).eigenvectors();
   Eigen::Matrix3d out;
   for (int c = 0; c < 3; ++c) out.col(c) = R.col(2 - c);
   return out;
@@ -281,11 +298,18 @@ TailSplit find_slender_tails(const PointList& points, const PartSplitOptions& o)
   return out;
 }
 
-PointList with_extended_free_end(const SlenderTail& tail, double extension_m, double slice_m) {
+PointList with_extended_free_end(const SlenderTail& tail, double extension_m, double slice_m, const FloorBelow& floor_below) {
   PointList out = tail.points;
-  if (!(extension_m > 0.0) || tail.points.empty()) return out;
+  if (tail.points.empty()) return out;
   double end = -1e300;
-  for (const auto& p : tail.points) end = std::max(end, tail.outward.dot(p));
+  Eigen::Vector3d end_point = tail.points.front();
+  for (const auto& p : tail.points)
+    if (tail.outward.dot(p) > end) end = tail.outward.dot(p), end_point = p;
+  if (floor_below && tail.outward.z() < -0.7) {
+    if (const auto floor = floor_below(end_point); floor && *floor < end_point.z())
+      extension_m = std::max(extension_m, (end_point.z() - *floor) / -tail.outward.z());
+  }
+  if (!(extension_m > 0.0)) return out;
   for (const auto& p : tail.points)
     if (tail.outward.dot(p) >= end - slice_m) out.push_back(p + extension_m * tail.outward);
   return out;
@@ -300,13 +324,13 @@ std::vector<PointList> split_into_parts(const PointList& points, const PartSplit
 }
 
 ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, const PartSplitOptions& split,
-                                   const SuperquadricFitOptions& fit) {
+                                   const SuperquadricFitOptions& fit, const FloorBelow& floor_below) {
   if (points.size() < 4)
     throw std::invalid_argument("object envelope: needs at least 4 points, got " + std::to_string(points.size()));
   TailSplit pieces = find_slender_tails(points, split);
   std::vector<PointList> parts;
   split_recursive(std::move(pieces.body), split, split.seed, parts, 0);
-  for (const auto& t : pieces.tails) parts.push_back(with_extended_free_end(t, split.slender_end_extension_m, split.slender_slice_m));
+  for (const auto& t : pieces.tails) parts.push_back(with_extended_free_end(t, split.slender_end_extension_m, split.slender_slice_m, floor_below));
   ObjectEnvelope env;
   for (const PointList& part : parts) {
     SuperquadricFit f = fit_superquadric(part, margin_m, fit);

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "geometry/superquadric.h"
@@ -72,9 +74,15 @@ struct TailSplit {
 };
 // Splits slender tails off the ends of the cloud (see PartSplitOptions); no tails when there is none.
 TailSplit find_slender_tails(const PointList& points, const PartSplitOptions& options = {});
+// The height of the surface beneath a point (the highest other map surface below it, near its x, y),
+// if there is one: where a hanging string may reach down to.
+using FloorBelow = std::function<std::optional<double>(const Eigen::Vector3d& point)>;
+
 // The tail's points plus copies of those within one slice of its free end, moved extension_m
-// further out: what the tail's envelope has to enclose.
-PointList with_extended_free_end(const SlenderTail& tail, double extension_m, double slice_m);
+// further out: what the tail's envelope has to enclose. A tail hanging down (outward z < -0.7)
+// reaches at least down to the floor beneath its end when floor_below knows one.
+PointList with_extended_free_end(const SlenderTail& tail, double extension_m, double slice_m,
+                                 const FloorBelow& floor_below = {});
 
 // Parts of the cloud (every input point in exactly one part); a single part when no split helps.
 // Slender tails are split off first, then the rest is split by planes.
@@ -90,6 +98,6 @@ struct ObjectEnvelope {
 // split_into_parts, then one conservative Ceres fit per part (a slender tail's with its free end
 // extended, see PartSplitOptions). Throws std::invalid_argument for fewer than 4 points.
 ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, const PartSplitOptions& split = {},
-                                   const SuperquadricFitOptions& fit = {});
+                                   const SuperquadricFitOptions& fit = {}, const FloorBelow& floor_below = {});
 
 }  // namespace semsafe::perception

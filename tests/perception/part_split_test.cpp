@@ -150,6 +150,20 @@ TEST(PartSplit, StringEnvelopeIsSlenderAndReachesBeyondTheLastObservedPoint) {
   for (const auto& p : balloon.all()) ASSERT_TRUE(body.inside_outside(p) <= 1.0 || string.inside_outside(p) <= 1.0);
 }
 
+TEST(PartSplit, HangingStringReachesDownToTheFloorBeneathIt) {
+  std::mt19937_64 rng(18);
+  const Points pts = make_balloon(rng).all();
+  const FloorBelow floor = [](const Eigen::Vector3d&) { return std::optional<double>(-0.25); };
+  const Eigen::Vector3d above_floor(0.5, 0.2, -0.2);   // 30 cm below the lowest string point
+  auto inside = [&](const ObjectEnvelope& env) {
+    for (const auto& part : env.parts)
+      if (part.inside_outside(above_floor) <= 1.0) return true;
+    return false;
+  };
+  EXPECT_TRUE(inside(fit_object_envelope(pts, 0.0, {}, {}, floor)));
+  EXPECT_FALSE(inside(fit_object_envelope(pts, 0.0)));
+}
+
 TEST(PartSplit, StringSplitMakesTheBalloonEnvelopeMuchTighter) {
   std::mt19937_64 rng(19);
   const Points pts = make_balloon(rng).all();
