@@ -8,6 +8,7 @@
 #include "bench/runner/ground_truth_objects.h"
 #include "core/io.h"
 #include "envelopes/bounding_fitter.h"
+#include "envelopes/tightest_fitter.h"
 #include "llm/synth/evaluation.h"
 #include "llm/synth/llm_config.h"
 #include "perception/map_io.h"
@@ -211,7 +212,13 @@ context::SemanticContext case_context(const sim::SceneDescription& scene, const 
 std::unique_ptr<envelopes::EnvelopeFitter> make_case_fitter(const PipelineSettings& p) {
   const bool bounding = p.fitter == "bounding" || (p.fitter == "auto" && p.envelopes == EnvelopeSource::kGroundTruth);
   if (bounding) return std::make_unique<envelopes::BoundingSuperquadricFitter>();
-  return std::make_unique<perception::CeresSuperquadricFitter>();
+  if (p.fitter == "ceres") return std::make_unique<perception::CeresSuperquadricFitter>();
+  // auto on perceived clouds: the Ceres superquadric unless the enclosing box is smaller (both
+  // enclose every point with the margin, so the tighter one is as safe and blocks less).
+  std::vector<std::unique_ptr<envelopes::EnvelopeFitter>> candidates;
+  candidates.push_back(std::make_unique<perception::CeresSuperquadricFitter>());
+  candidates.push_back(std::make_unique<envelopes::BoundingSuperquadricFitter>());
+  return std::make_unique<envelopes::TightestFitter>(std::move(candidates));
 }
 
 }  // namespace semsafe::runner

@@ -33,7 +33,8 @@ struct PipelineSettings {
   ContextSource context = ContextSource::kGroundTruth;
   std::string map_dir;                 // kMap only
   // "ceres" (superquadric LM fits), "bounding" (enclosing boxes) or "auto": bounding for the
-  // ground truth (exact primitive surfaces, whose boxes are tight), ceres for perceived clouds.
+  // ground truth (exact primitive surfaces, whose boxes are tight); for perceived clouds the
+  // smaller of the Ceres fit and the box (envelopes/tightest_fitter.h).
   std::string fitter = "auto";
   int frames = 30, width = 640, height = 480;
   bool noise = true;                   // depth noise and camera-pose noise in the scan
