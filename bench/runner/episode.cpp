@@ -185,6 +185,11 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   filter::Fr3Kinematics kin;
   const Vector7d q0 = to_vec(backend->read_state().q);
   kin.update(q0);
+  // Forward invariance needs a safe start: a layout that starts inside a true unsafe region would
+  // count the escape as the filter's violation. Reported, not hidden.
+  const std::vector<std::string> start_violates = checker.check(q0).kinds();
+  if (!start_violates.empty())
+    warnings.push_back("the episode starts in violation (" + nlohmann::json(start_violates).dump() + ")");
   semantic.capture_desired_rotation(q0);
   geometric.capture_desired_rotation(q0);
   const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s};
@@ -312,7 +317,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"deviation_norm", to_json(percentiles(deviation))},
             {"tcp_angular_speed", to_json(percentiles(angular_speed))},
             {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()},
-            {"pipeline", pipeline_used}, {"warnings", warnings}};
+            {"pipeline", pipeline_used}, {"start_violates", start_violates}, {"warnings", warnings}};
   core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/config.json", to_json(config).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/summary.json", s.json.dump(2) + "\n");

@@ -208,6 +208,20 @@ TEST(BatchSpec, AnUnknownKeyInACaseIsNamedWithItsIndex) {
   }
 }
 
+// A CBF keeps a safe set invariant; it cannot be blamed for a start outside it. Every episode of
+// the reference Table II must start clear of the true unsafe regions.
+TEST(BatchSpec, EveryTable2EpisodeStartsOutsideTheTrueUnsafeRegions) {
+  const test::TempDir tmp;
+  auto spec = load_batch_spec(llm::data_dir() + "/bench/configs/table2.json");
+  spec.filters = {FilterMode::kNone};
+  spec.sections["pipeline"] = {{"envelopes", "ground_truth"}, {"context", "ground_truth"}};   // geometry only
+  for (auto& job : expand(spec)) {
+    job.config.steps = 1;
+    const auto s = run_episode(job.config, tmp.file(job.id));
+    EXPECT_TRUE(s.json["start_violates"].empty()) << job.id << ": " << s.json["start_violates"].dump();
+  }
+}
+
 TEST(Fig5Stats, ReductionsCompareTheCupWithTheSponge) {
   const auto s = fig5_stats({0, 1, 2, 3, 4}, {0, 0.5, 1, 1.5, 2});
   EXPECT_DOUBLE_EQ(s.median_reduction_pct, 50.0);
