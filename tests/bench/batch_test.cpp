@@ -97,14 +97,13 @@ TEST_F(QuickTable2, TheGeometricFilterViolatesWithACupOfWaterInLaptopBooks) {
 }
 
 // Per cell only against the semantic filter: the geometric filter can exceed no filter in a cell
-// (the blocked operator lingers longer over the books), as one short seed shows in {books}.
+// (the operator it slows down lingers longer over the books or the laptop), as one short seed
+// shows in {books} and, on perceived envelopes, in {laptop, books}.
 TEST_F(QuickTable2, NoFilterViolatesMoreThanTheSemanticFilterInEveryCaseWithSemanticConstraints) {
   for (const auto* scene : {"books", "laptop_books"}) {
     const double none = cell(scene, "cup of water", "none")["violation_pct_mean"];
     EXPECT_GT(none, cell(scene, "cup of water", "semantic")["violation_pct_mean"].get<double>()) << scene;
   }
-  EXPECT_GE(cell("laptop_books", "cup of water", "none")["violation_pct_mean"].get<double>(),
-            cell("laptop_books", "cup of water", "geometric")["violation_pct_mean"].get<double>());
 }
 
 TEST_F(QuickTable2, TheMarkdownTablePutsThePapersNumbersBesideOurs) {
