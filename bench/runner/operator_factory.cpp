@@ -1,10 +1,15 @@
 #include "bench/runner/operator_factory.h"
 
+#include "bench/runner/task_policies.h"
 #include "robot/backend_config.h"
 
 namespace semsafe::runner {
 
-std::string operator_kinds() { return "teleop, adversarial"; }
+namespace {
+constexpr const char kTaskPrefix[] = "task:";
+}
+
+std::string operator_kinds() { return "teleop, adversarial, task:<name> with <name> one of " + task_names(); }
 
 std::unique_ptr<Operator> make_operator(const OperatorSpec& spec, const sim::SceneDescription& scene,
                                         const Eigen::Vector3d& tcp_start, std::uint64_t seed) {
@@ -12,6 +17,9 @@ std::unique_ptr<Operator> make_operator(const OperatorSpec& spec, const sim::Sce
     return std::make_unique<ScriptedTeleoperator>(crossing_waypoints(scene, tcp_start, seed), spec.teleop, seed);
   if (spec.kind == "adversarial")
     return std::make_unique<AdversarialOperator>(scene, spec.adversarial_speed_m_s, 1.0, seed);
+  if (spec.kind.rfind(kTaskPrefix, 0) == 0)
+    return std::make_unique<TaskPolicy>(make_task_plan(spec.kind.substr(sizeof kTaskPrefix - 1), scene, tcp_start),
+                                        spec.teleop, seed);
   throw robot::ConfigError("unknown operator '" + spec.kind + "' (" + operator_kinds() + ")");
 }
 

@@ -1,5 +1,6 @@
 // Builds an episode's command source by name: "teleop" (scripted waypoints across the unsafe
-// regions), "adversarial" (random dashes for invariance tests). New task policies register here.
+// regions), "adversarial" (random dashes for invariance tests), "task:<name>" (scripted task
+// policies, task_policies.h).
 #pragma once
 
 #include <Eigen/Core>
