@@ -1,10 +1,15 @@
 #include "bench/runner/benchmarks.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
 
 #include "bench/runner/reports.h"
+#include "bench/runner/task_policies.h"
 #include "core/io.h"
 #include "llm/synth/evaluation.h"
 
@@ -123,6 +128,198 @@ BenchOutcome run_table2(const BatchSpec& spec, const BenchOptions& options) {
 BenchOutcome run_fig5(const BatchSpec& spec, const BenchOptions& options) {
   return run_and_report(spec, options, [&](const auto& jobs, std::string* m) {
     return write_fig5_reports(jobs, options.out_dir, options.plots, m);
+  });
+}
+
+StepTrace read_step_trace(const std::string& path, const std::string& object) {
+  std::ifstream in(path);
+  if (!in) throw core::IoError(path + ": cannot open (episodes of this benchmark need \"log_steps\": true)");
+  const std::string prefix = "h_sem_" + object + "_";
+  StepTrace trace;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    nlohmann::json row;
+    try {
+      row = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::parse_error&) {
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": not valid JSON");
+    }
+    double h = std::numeric_limits<double>::infinity();
+    for (auto it = row.begin(); it != row.end(); ++it)
+      if (it.key().rfind(prefix, 0) == 0) {
+        // A barrier logged as null / "nan" could not be evaluated: counted as violated.
+        h = std::min(h, it.value().is_number() ? it.value().get<double>() : -std::numeric_limits<double>::infinity());
+      }
+    if (!std::isfinite(h) && h > 0)
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": no barrier '" + prefix + "*' (does the context make " + object + " unsafe?)");
+    const auto& tcp = row.at("tcp");
+    trace.series.t.push_back(row.at("t").get<double>());
+    trace.series.h.push_back(h);
+    trace.tcp.emplace_back(tcp[0].get<double>(), tcp[1].get<double>(), tcp[2].get<double>());
+  }
+  if (trace.tcp.empty()) throw std::runtime_error(path + ": no steps");
+  return trace;
+}
+
+namespace {
+
+std::string task_of(const EpisodeJob& job) {
+  const std::string& kind = job.config.operator_kind;
+  if (kind.rfind("task:", 0) != 0)
+    throw std::runtime_error(job.id + ": operator '" + kind + "' is not a task policy (task:<name>)");
+  return kind.substr(5);
+}
+
+// The plan the episode followed, rebuilt from its scene, seed and first TCP position.
+TaskPlan plan_of(const EpisodeJob& job, const Eigen::Vector3d& tcp_start) {
+  return make_task_plan(task_of(job), sim::load_scene(job.config.scene, job.config.seed), tcp_start);
+}
+
+bool caution_in_context(const std::string& dir, const std::string& object_label) {
+  const auto c = nlohmann::json::parse(core::read_text_file(dir + "/context.json"));
+  for (const auto& e : c.value("caution", nlohmann::json::array()))
+    if (e.value("object", "") == object_label) return e.value("caution", false);
+  return false;
+}
+
+bool plot(bool enabled, const std::string& script, const std::vector<std::string>& args, const std::string& png,
+          std::string* message) {
+  if (!enabled) return false;
+  std::string reason;
+  if (run_plot_script(script, args, &reason)) {
+    *message += " and " + png;
+    return true;
+  }
+  *message += " (" + reason + ")";
+  return false;
+}
+
+// Completed jobs' directories, or false with the missing ones in the message.
+bool all_complete(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, std::string* message) {
+  std::vector<std::string> missing;
+  for (const auto& job : jobs)
+    if (!episode_complete(episode_dir(out_dir, job.id), job.config)) missing.push_back(job.id);
+  if (missing.empty()) return true;
+  *message = missing_message(missing);
+  return false;
+}
+
+}  // namespace
+
+bool write_fig4_reports(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, bool plots,
+                        std::string* message) {
+  if (!all_complete(jobs, out_dir, message)) return false;
+  if (jobs.empty()) throw std::runtime_error("fig4: the specification has no episodes");
+  std::vector<Fig4Run> runs;
+  Fig4Settings st;
+  st.alpha = jobs.front().config.filter_settings.alpha_sem;
+  st.caution_weight = 1.0;
+  std::string object;
+  for (const auto& job : jobs) {
+    const std::string dir = episode_dir(out_dir, job.id);
+    const auto& fs = job.config.filter_settings;
+    if (fs.alpha_sem.shape != st.alpha.shape || fs.alpha_sem.gamma != st.alpha.gamma)
+      throw std::runtime_error("fig4: every case must use the same alpha_sem (" + job.id + " differs)");
+    const sim::SceneDescription scene = sim::load_scene(job.config.scene, job.config.seed);
+    StepTrace first = read_step_trace(dir + "/steps.jsonl", plan_of(job, Eigen::Vector3d::Zero()).hazard_object);
+    const TaskPlan plan = plan_of(job, first.tcp.front());
+    object = plan.hazard_object;
+    const sim::SceneObject* o = scene.find(object);
+    const bool caution = o && caution_in_context(dir, o->label);
+    const double weight = caution ? fs.caution_weight : 1.0;
+    st.caution_weight = std::min(st.caution_weight, weight);
+    runs.push_back({job.label.empty() ? job.id : job.label, weight, std::move(first.series)});
+  }
+  st.envelope = object + "_*";
+  const auto report = fig4_report(runs, st);
+  core::write_file_atomic(out_dir + "/fig4.json", report.dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/fig4_samples.json", fig4_plot_data(runs, st).dump() + "\n");
+  core::write_file_atomic(out_dir + "/fig4.md",
+                          "# Fig. 4: caution on vs off, books scene, cup of water, semantic filter\n\n"
+                          "Scripted policy task:approach_books (bench/runner/task_policies.h): out of the books' "
+                          "envelope, then a straight push into it; h from steps.jsonl (min over the books' semantic "
+                          "envelopes). The cautious run must keep -dh/dt under alpha_c(h); the other only under "
+                          "alpha(h). Ratios are measured on the simulated arm's joint state (one-step finite "
+                          "differences at the control rate); a ratio above 1 is the measured state outrunning the "
+                          "certified bound, largest where alpha_c(h) -> 0.\n\n" +
+                              fig4_markdown(report));
+  *message = "wrote " + out_dir + "/fig4.json and fig4.md";
+  plot(plots, "fig4.py", {out_dir + "/fig4_samples.json", out_dir + "/fig4.png"}, "fig4.png", message);
+  return true;
+}
+
+bool write_fig6_reports(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, bool plots,
+                        std::string* message) {
+  if (!all_complete(jobs, out_dir, message)) return false;
+  std::vector<TaskEpisode> episodes;
+  for (const auto& job : jobs) {
+    const std::string dir = episode_dir(out_dir, job.id);
+    const std::string task = task_of(job);
+    const std::string object = plan_of(job, Eigen::Vector3d::Zero()).hazard_object;
+    StepTrace trace = read_step_trace(dir + "/steps.jsonl", object);
+    const TaskPlan plan = plan_of(job, trace.tcp.front());
+    bool reached = false;
+    for (const auto& w : plan.waypoints)
+      for (const auto& p : trace.tcp)
+        reached = reached || (w.hazard && (p - w.position).norm() < job.config.teleop.waypoint_tolerance_m);
+    const auto summary = nlohmann::json::parse(core::read_text_file(dir + "/summary.json"));
+    episodes.push_back({task, to_string(job.config.filter), object, job.config.seed, std::move(trace.series), reached,
+                        summary.at("violations")});
+  }
+  const auto records = fig6_records(episodes);
+  core::write_file_atomic(out_dir + "/fig6.json", records.dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/fig6_series.json", fig6_plot_data(episodes).dump() + "\n");
+  core::write_file_atomic(out_dir + "/fig6.md",
+                          "# Fig. 6: kitchen tasks driven by scripted task policies, semantic vs geometric filter\n\n"
+                          "Each task's policy (bench/runner/task_policies.h) leads the held object into an unsafe goal "
+                          "inside the true region of its hazard object and then on. Violations are ground truth "
+                          "(bench/runner/violations.h); 'unsafe goal prevented' means no episode had a C_sem step; "
+                          "'reached the unsafe goal' means the TCP came within the waypoint tolerance of it. h_ref is "
+                          "h(0) when positive, else the episode's largest h; fig6.png draws h/h_ref over time.\n\n" +
+                              fig6_markdown(records));
+  *message = "wrote " + out_dir + "/fig6.json and fig6.md";
+  plot(plots, "fig6.py", {out_dir + "/fig6_series.json", out_dir + "/fig6.png"}, "fig6.png", message);
+  return true;
+}
+
+bool write_table3_reports(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, std::string* message) {
+  std::vector<std::string> missing;
+  const auto summaries = collect_summaries(jobs, out_dir, &missing);
+  if (!missing.empty()) {
+    *message = missing_message(missing);
+    return false;
+  }
+  for (const auto& job : jobs) task_of(job);   // completions mean something only for a task policy
+  const auto records = table3_records(summaries);
+  core::write_file_atomic(out_dir + "/table3.json", records.dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/table3.md",
+                          "# Table III analogue: simulated pick-and-place, completions per hour and time in violation\n\n"
+                          "A scripted operator (task:pick_place_books) carries the cup of water back and forth across "
+                          "the front of the books; a completion is a placement reached (0.5 s dwell). The paper's "
+                          "columns are its user study (bottle transport, human operators), not this task.\n\n" +
+                              table3_markdown(records));
+  *message = "wrote " + out_dir + "/table3.json and table3.md (" + std::to_string(summaries.size()) + " episodes)";
+  return true;
+}
+
+BenchOutcome run_fig4(const BatchSpec& spec, const BenchOptions& options) {
+  return run_and_report(spec, options, [&](const auto& jobs, std::string* m) {
+    return write_fig4_reports(jobs, options.out_dir, options.plots, m);
+  });
+}
+
+BenchOutcome run_kitchen(const BatchSpec& spec, const BenchOptions& options) {
+  return run_and_report(spec, options, [&](const auto& jobs, std::string* m) {
+    return write_fig6_reports(jobs, options.out_dir, options.plots, m);
+  });
+}
+
+BenchOutcome run_table3(const BatchSpec& spec, const BenchOptions& options) {
+  return run_and_report(spec, options, [&](const auto& jobs, std::string* m) {
+    return write_table3_reports(jobs, options.out_dir, m);
   });
 }
 

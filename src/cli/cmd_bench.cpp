@@ -1,4 +1,4 @@
-// `semsafe bench table2|fig5|all` and `semsafe bench merge`: the paper's closed-loop benchmarks
+// `semsafe bench table2|fig4|fig5|kitchen|table3|all` and `semsafe bench merge`: the paper's closed-loop benchmarks
 // as resumable, parallel, shardable batch runs of episodes (bench/runner/benchmarks.h).
 #include <cstdio>
 #include <memory>
@@ -17,9 +17,14 @@ struct BenchArgs {
   int jobs = 0;
 };
 
-void add_batch_options(CLI::App* cmd, const std::shared_ptr<BenchArgs>& a, const std::string& default_config) {
-  cmd->add_option("--config", a->config, "Run specification JSON (default bench/configs/" + default_config + ")");
-  cmd->add_flag("--quick", a->quick, "Use bench/configs/quick.json (a few short episodes)");
+// A benchmark's default and --quick run specifications in bench/configs.
+struct Configs {
+  std::string full, quick;
+};
+
+void add_batch_options(CLI::App* cmd, const std::shared_ptr<BenchArgs>& a, const Configs& configs) {
+  cmd->add_option("--config", a->config, "Run specification JSON (default bench/configs/" + configs.full + ")");
+  cmd->add_flag("--quick", a->quick, "Use bench/configs/" + configs.quick + " (a few short episodes)");
   cmd->add_option("--jobs", a->jobs, "Episodes in parallel (default: hardware threads)");
   cmd->add_option("--out", a->out, "Output directory (episodes/, reports)")->capture_default_str();
   cmd->add_option("--shard", a->shard, "Run only shard I of N (I/N, 0-based)")->capture_default_str();
@@ -35,10 +40,14 @@ runner::BenchOptions bench_options(const BenchArgs& a) {
   return o;
 }
 
-std::string spec_path(const BenchArgs& a, const std::string& default_config) {
+std::string spec_path(const BenchArgs& a, const Configs& configs) {
   if (!a.config.empty()) return a.config;
-  return llm::data_dir() + "/bench/configs/" + (a.quick ? "quick.json" : default_config);
+  return llm::data_dir() + "/bench/configs/" + (a.quick ? configs.quick : configs.full);
 }
+
+const Configs kTable2{"table2.json", "quick.json"}, kFig5{"fig5.json", "quick.json"},
+    kFig4{"fig4.json", "quick_fig4.json"}, kKitchen{"kitchen.json", "quick_kitchen.json"},
+    kTable3{"table3.json", "quick_table3.json"};
 
 int report(const char* name, const runner::BenchOutcome& r) {
   std::printf("bench %s: ran %d, reused %d episodes in %.1f s wall (%.0f s simulated, real-time factor %.1f)\n", name,
@@ -50,14 +59,14 @@ int report(const char* name, const runner::BenchOutcome& r) {
 
 using BenchFn = runner::BenchOutcome (*)(const runner::BatchSpec&, const runner::BenchOptions&);
 
-void add_benchmark(CLI::App& bench, const char* name, const char* help, const std::string& default_config, BenchFn fn) {
+void add_benchmark(CLI::App& bench, const char* name, const char* help, const Configs& configs, BenchFn fn) {
   auto args = std::make_shared<BenchArgs>();
   auto* cmd = bench.add_subcommand(name, help);
-  add_batch_options(cmd, args, default_config);
+  add_batch_options(cmd, args, configs);
   const std::string command = std::string("bench ") + name;
-  cmd->callback([args, name, command, default_config, fn] {
+  cmd->callback([args, name, command, configs, fn] {
     run_guarded(command.c_str(), [&] {
-      const auto spec = runner::load_batch_spec(spec_path(*args, default_config));
+      const auto spec = runner::load_batch_spec(spec_path(*args, configs));
       return report(name, fn(spec, bench_options(*args)));
     });
   });
@@ -67,23 +76,36 @@ void add_benchmark(CLI::App& bench, const char* name, const char* help, const st
 
 void register_bench_commands(CLI::App& app) {
   CLI::App& bench = bench_command(app);
-  add_benchmark(bench, "table2", "Table II: ground-truth violations of no / geometric / semantic filter", "table2.json",
+  add_benchmark(bench, "table2", "Table II: ground-truth violations of no / geometric / semantic filter", kTable2,
                 runner::run_table2);
-  add_benchmark(bench, "fig5", "Fig. 5: TCP angular speed, cup of water vs dry sponge (books scene)", "fig5.json",
+  add_benchmark(bench, "fig4", "Fig. 4: caution on vs off, -dh/dt against alpha(h) and alpha_c(h) (books scene)", kFig4,
+                runner::run_fig4);
+  add_benchmark(bench, "fig5", "Fig. 5: TCP angular speed, cup of water vs dry sponge (books scene)", kFig5,
                 runner::run_fig5);
+  add_benchmark(bench, "kitchen", "Fig. 6: kitchen task policies, normalised semantic CBF, semantic vs geometric", kKitchen,
+                runner::run_kitchen);
+  add_benchmark(bench, "table3", "Table III analogue: pick-and-place completions per hour and time in violation", kTable3,
+                runner::run_table3);
 
   auto all = std::make_shared<BenchArgs>();
-  auto* all_cmd = bench.add_subcommand("all", "Every closed-loop benchmark implemented so far (table2, fig5)");
-  add_batch_options(all_cmd, all, "table2.json");
+  auto* all_cmd = bench.add_subcommand("all", "Every closed-loop benchmark: table2, fig5, fig4, kitchen, table3");
+  add_batch_options(all_cmd, all, kTable2);
   all_cmd->callback([all] {
     run_guarded("bench all", [&] {
       const auto options = bench_options(*all);
-      int status = report("table2", runner::run_table2(runner::load_batch_spec(spec_path(*all, "table2.json")), options));
-      // Fig. 5 reuses Table II's books episodes when the settings agree (same ids, same --out).
-      BenchArgs fig5 = *all;
-      if (!all->quick) fig5.config.clear();
-      const int s5 = report("fig5", runner::run_fig5(runner::load_batch_spec(spec_path(fig5, "fig5.json")), options));
-      return status != 0 ? status : s5;
+      int status = report("table2", runner::run_table2(runner::load_batch_spec(spec_path(*all, kTable2)), options));
+      // The others use their own configurations (--config names Table II's); Fig. 5 reuses Table
+      // II's books episodes when the settings agree (same ids, same --out).
+      BenchArgs own = *all;
+      own.config.clear();
+      const std::pair<const char*, std::pair<Configs, BenchFn>> rest[] = {
+          {"fig5", {kFig5, runner::run_fig5}}, {"fig4", {kFig4, runner::run_fig4}},
+          {"kitchen", {kKitchen, runner::run_kitchen}}, {"table3", {kTable3, runner::run_table3}}};
+      for (const auto& [name, what] : rest) {
+        const int s = report(name, what.second(runner::load_batch_spec(spec_path(own, what.first)), options));
+        if (status == 0) status = s;
+      }
+      return status;
     });
   });
 
