@@ -68,7 +68,7 @@ bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t se
       std::max<size_t>(static_cast<size_t>(o.min_part_points), static_cast<size_t>(o.min_part_fraction * pts.size()));
   if (in_slab < min_points || pts.size() - in_slab < static_cast<size_t>(o.min_part_points)) return false;
   PointList slab, rest;
-  slab.reserve(in_slab);
+  slab.reserve(pts.size());   // room for the crumbs of the rest: no reallocation of a large part
   rest.reserve(pts.size() - in_slab);
   for (const auto& p : pts) (std::abs(plane.distance(p)) <= o.slab_m ? slab : rest).push_back(p);
   std::vector<PointList> pieces = connected_components(rest, o.connect_radius_m);
