@@ -14,3 +14,19 @@ semsafe_gtest(runner_case_pipeline_tests
   SOURCES case_pipeline_test.cpp
   DEPS semsafe_runner
   TIMEOUT 120)
+semsafe_gtest(episode_video_tests
+  SOURCES episode_video_test.cpp
+  DEPS semsafe_episode_video
+  TIMEOUT 120)
+semsafe_gtest(runner_fig4_tests
+  SOURCES fig4_test.cpp
+  DEPS semsafe_runner
+  TIMEOUT 120)
+semsafe_gtest(runner_kitchen_tests
+  SOURCES kitchen_test.cpp
+  DEPS semsafe_runner
+  TIMEOUT 120)
+semsafe_gtest(runner_table3_tests
+  SOURCES table3_test.cpp
+  DEPS semsafe_runner
+  TIMEOUT 120)

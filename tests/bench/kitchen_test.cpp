@@ -1,0 +1,160 @@
+// Kitchen task policies (Fig. 6): plans whose unsafe goal lies in the true unsafe region, a policy
+// that follows a plan (waypoints reached in order, timeouts, cyclic completions), and the closed
+// loop: the semantic filter keeps the cup of water out of the toaster's region, the geometric
+// filter does not, and the Fig. 6 report says so.
+#include <gtest/gtest.h>
+
+#include "bench/runner/benchmarks.h"
+#include "bench/runner/ground_truth_context.h"
+#include "bench/runner/task_policies.h"
+#include "bench/runner/violations.h"
+#include "core/io.h"
+#include "robot/backend_config.h"
+#include "sim/held_object.h"
+#include "support/test_data.h"
+
+namespace semsafe::runner {
+namespace {
+
+const Eigen::Vector3d kReadyTcp(0.30689, 0.0, 0.48688);
+const char* const kKitchenTasks[] = {"microwave_metal_cup", "stove_spray_can", "paper_towel_lit_candle",
+                                     "toaster_cup_of_water", "wine_glass_heavy_pan"};
+
+// Moves the TCP exactly as commanded (no robot): what the policy alone does.
+template <class Policy>
+Eigen::Vector3d follow(Policy& policy, Eigen::Vector3d tcp, double seconds, double dt = 1.0 / 45) {
+  for (double t = 0; t < seconds; t += dt) tcp += policy.command(tcp, dt).linear * dt;
+  return tcp;
+}
+
+TeleopSettings noiseless() {
+  TeleopSettings s;
+  s.noise_m_s = 0.0;
+  return s;
+}
+
+TEST(KitchenTaskPlans, EachUnsafeGoalLiesInTheTrueUnsafeRegionOfItsHazard) {
+  const auto scene = sim::load_scene("kitchen", 1);
+  for (const char* task : kKitchenTasks) {
+    const TaskPlan plan = make_task_plan(task, scene, kReadyTcp);
+    const auto truth = ground_truth_context(default_cases_path(), plan.held, scene.labels());
+    const GroundTruthChecker checker(scene, sim::load_held_object(plan.held), truth);
+    int hazards = 0;
+    for (const auto& w : plan.waypoints) {
+      if (!w.hazard) continue;
+      ++hazards;
+      bool inside = false;
+      for (const auto& r : checker.regions())
+        inside = inside || (r.name().rfind(plan.hazard_object + "_", 0) == 0 && r.contains(w.position, 0.0));
+      EXPECT_TRUE(inside) << task << ": unsafe goal outside every region of " << plan.hazard_object;
+    }
+    EXPECT_EQ(hazards, 1) << task;
+  }
+}
+
+TEST(KitchenTaskPlans, UnknownTaskIsAConfigErrorNamingIt) {
+  const auto scene = sim::load_scene("kitchen", 1);
+  try {
+    make_task_plan("juggle_knives", scene, kReadyTcp);
+    FAIL() << "no error";
+  } catch (const robot::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("juggle_knives"), std::string::npos);
+  }
+  EXPECT_THROW(make_task_plan("microwave_metal_cup", sim::load_scene("books", 1), kReadyTcp), robot::ConfigError);
+}
+
+TEST(TaskPolicy, UnobstructedReachesEveryWaypointAndTheUnsafeGoal) {
+  const auto scene = sim::load_scene("kitchen", 2);
+  for (const char* task : kKitchenTasks) {
+    TaskPolicy policy(make_task_plan(task, scene, kReadyTcp), noiseless(), 1);
+    const Eigen::Vector3d end = follow(policy, kReadyTcp, 40.0);
+    EXPECT_TRUE(policy.finished()) << task;
+    EXPECT_TRUE(policy.hazard_reached()) << task;
+    EXPECT_EQ(policy.waypoints_reached(), policy.waypoints_total()) << task;
+    EXPECT_LT((end - policy.plan().waypoints.back().position).norm(), 0.05) << task;   // holds the last one
+  }
+}
+
+TEST(TaskPolicy, GivesUpOnAWaypointItCannotReachAfterItsTimeout) {
+  TaskPlan plan{"blocked", "cup of water", "books", {{Eigen::Vector3d(0.5, 0, 0.3), 0.0, 1.0, true, false}}};
+  TaskPolicy policy(plan, noiseless(), 1);
+  for (int k = 0; k < 44; ++k) policy.command(kReadyTcp, 1.0 / 45);   // never moves: < 1 s
+  EXPECT_FALSE(policy.finished());
+  for (int k = 0; k < 3; ++k) policy.command(kReadyTcp, 1.0 / 45);
+  EXPECT_TRUE(policy.finished());
+  EXPECT_EQ(policy.waypoints_reached(), 0u);
+  EXPECT_FALSE(policy.hazard_reached());
+}
+
+TEST(TaskPolicy, CyclicPickAndPlaceCountsEachPlacementOnce) {
+  TaskPolicy policy(make_task_plan("pick_place_books", sim::load_scene("books", 1), kReadyTcp), noiseless(), 1);
+  follow(policy, kReadyTcp, 60.0);
+  EXPECT_FALSE(policy.finished());   // cycles until the episode ends
+  EXPECT_GE(policy.completions(), 4);
+  EXPECT_EQ(policy.waypoints_reached(), static_cast<std::size_t>(policy.completions()));
+  EXPECT_LE(policy.waypoints_reached(), policy.waypoints_total());
+  EXPECT_GE(policy.waypoints_reached() + 1, policy.waypoints_total());   // no timeouts when unobstructed
+}
+
+// The toaster task (electrical hazard) with both filters, through the benchmark path.
+struct ToasterClosedLoop : ::testing::Test {
+  static void SetUpTestSuite() {
+    tmp = new test::TempDir;
+    const auto spec = parse_batch_spec(nlohmann::json::parse(R"({"benchmark":"kitchen",
+        "cases":[{"scene":"kitchen","held":"cup of water","label":"toaster_cup_of_water",
+                  "episode":{"operator":"task:toaster_cup_of_water"}}],
+        "seeds":[1],"filters":["geometric","semantic"],"filter":{"env_activation_m":0.05},
+        "episode":{"steps":270,"log_steps":true}})"), "kitchen test");
+    BenchOptions o;
+    o.out_dir = tmp->path();
+    o.batch.jobs = 2;
+    o.batch.progress = false;
+    o.plots = false;
+    outcome = new BenchOutcome(run_kitchen(spec, o));
+    if (outcome->status == 0) records = new nlohmann::json(nlohmann::json::parse(core::read_text_file(tmp->file("fig6.json"))));
+  }
+  static void TearDownTestSuite() {
+    delete records;
+    delete outcome;
+    delete tmp;
+  }
+  void SetUp() override { ASSERT_EQ(outcome->status, 0) << outcome->message; }
+  static const nlohmann::json& record(const std::string& filter) {
+    for (const auto& r : *records)
+      if (r["filter"] == filter) return r;
+    throw std::runtime_error("no record for " + filter);
+  }
+  static inline test::TempDir* tmp = nullptr;
+  static inline BenchOutcome* outcome = nullptr;
+  static inline nlohmann::json* records = nullptr;
+};
+
+TEST_F(ToasterClosedLoop, ReportHasOneRecordPerFilterNamingTheHazard) {
+  ASSERT_EQ(records->size(), 2u);
+  for (const auto& r : *records) {
+    EXPECT_EQ(r["task"], "toaster_cup_of_water");
+    EXPECT_EQ(r["hazard_object"], "toaster");
+    EXPECT_EQ(r["episodes"], 1);
+  }
+}
+
+TEST_F(ToasterClosedLoop, SemanticFilterPreventsTheUnsafeGoalAndTheGeometricDoesNot) {
+  EXPECT_TRUE(record("semantic")["unsafe_goal_prevented"].get<bool>());
+  EXPECT_EQ(record("semantic")["episodes_with_sem_violation"], 0);
+  EXPECT_GT(record("semantic")["min_h"].get<double>(), 0.0);
+  EXPECT_FALSE(record("geometric")["unsafe_goal_prevented"].get<bool>());
+  EXPECT_GT(record("geometric")["violation_sem_pct_mean"].get<double>(), 10.0);
+}
+
+TEST_F(ToasterClosedLoop, SeriesForThePlotAreNormalisedToOneAtTheStart) {
+  const auto series = nlohmann::json::parse(core::read_text_file(tmp->file("fig6_series.json")));
+  for (const char* filter : {"geometric", "semantic"}) {
+    const auto& run = series["toaster_cup_of_water"][filter].at(0);
+    ASSERT_FALSE(run["h_norm"].empty());
+    EXPECT_DOUBLE_EQ(run["h_norm"][0].get<double>(), 1.0) << filter;
+    EXPECT_EQ(run["t"].size(), run["h_norm"].size());
+  }
+}
+
+}  // namespace
+}  // namespace semsafe::runner
