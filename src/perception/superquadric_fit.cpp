@@ -114,7 +114,7 @@ class StartSolve {
     options.num_threads = 1;
     options.logging_type = ceres::SILENT;
     options.minimizer_progress_to_stdout = false;
-    options.function_tolerance = 1e-5;
+    options.function_tolerance = 1e-4;
     options.parameter_tolerance = 1e-5;
     const double* params[4] = {gamma_, w_, alpha_, theta_};
     for (int pass = 0; pass < passes; ++pass) {
