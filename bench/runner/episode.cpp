@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "bench/runner/episode_log.h"
 #include "bench/runner/ground_truth_context.h"
@@ -156,11 +157,15 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   const std::string cases_path = config.cases_path.empty() ? default_cases_path() : config.cases_path;
   std::vector<std::string> warnings;
   const auto objects = case_objects(scene, config.pipeline, cases_dir, config.surface_spacing_m, &warnings);
-  const auto truth = ground_truth_context(cases_path, config.held, scene.labels());
+  // Ground truth exists only in simulation: on the real arm the scene description is what the
+  // user described, and its labels need not be in the labelled dataset.
+  const bool simulated = config.robot.backend == "mujoco";
+  const auto truth = simulated ? ground_truth_context(cases_path, config.held, scene.labels()) : context::SemanticContext{};
   const auto context = config.context_path.empty()
                            ? case_context(scene, config.held, objects, config.pipeline, cases_path, cases_dir, &warnings)
                            : context::load_context(config.context_path);
-  GroundTruthChecker checker(scene, held, truth, config.violations);
+  std::optional<GroundTruthChecker> checker;
+  if (simulated) checker.emplace(scene, held, truth, config.violations);
   const auto fitter = make_case_fitter(config.pipeline);
   const auto env = envelopes::build_envelopes(objects, context, envelope_workspace(scene), *fitter);
 
@@ -187,7 +192,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   kin.update(q0);
   // Forward invariance needs a safe start: a layout that starts inside a true unsafe region would
   // count the escape as the filter's violation. Reported, not hidden.
-  const std::vector<std::string> start_violates = checker.check(q0).kinds();
+  const std::vector<std::string> start_violates = checker ? checker->check(q0).kinds() : std::vector<std::string>{};
   if (!start_violates.empty())
     warnings.push_back("the episode starts in violation (" + nlohmann::json(start_violates).dump() + ")");
   semantic.capture_desired_rotation(q0);
@@ -234,7 +239,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     R_prev = R;
     if (step > 0) angular_speed.push_back(omega);
     deviation.push_back((u_cert - u_cmd).norm());
-    const StepViolations violated = checker.check(q);
+    const StepViolations violated = checker ? checker->check(q) : StepViolations{};
     violations.add(violated);
     if (time_to_goal_s < 0 && teleop->finished()) time_to_goal_s = state.time_s;
     for (size_t g = 0; g < semantic.group_names().size(); ++g)
@@ -268,7 +273,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
       row["active"] = active;
     }
     for (size_t g = 0; g < semantic.group_names().size(); ++g) row[semantic.group_names()[g]] = group_h[g];
-    row["violates"] = violated.kinds();
+    if (checker) row["violates"] = violated.kinds();
     log->write(row);
 
     backend->send_velocity(to_joints(u_cert));
@@ -304,7 +309,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"operator", config.operator_kind},
             {"waypoints", teleop->waypoints_total()}, {"waypoints_reached", teleop->waypoints_reached()},
             {"relaxed_steps", relaxed}, {"safe_stops", stops},
-            {"violations", violations.to_json()},
+            {"violations", checker ? violations.to_json() : nlohmann::json(nullptr)},   // null: no ground truth
             {"task_completion", teleop->waypoints_total() > 0 ? static_cast<double>(teleop->waypoints_reached()) /
                                                                     static_cast<double>(teleop->waypoints_total())
                                                               : 0.0},
