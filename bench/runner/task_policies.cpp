@@ -87,13 +87,14 @@ TaskPlan microwave_metal_cup(const sim::SceneDescription& s, const Vector3d&) {
           {via(front), hazard(inside, 1.0, 6.0), via(front), via({0.42, 0.05, 0.25})}};
 }
 
-// Fire hazard: the pressurised spray can set down on the stove.
+// Fire hazard: the pressurised spray can set down on the stove. The ready pose holds the can over
+// the stove's edge (inside its true "above" column), so the policy first backs off to the side.
 TaskPlan stove_spray_can(const sim::SceneDescription& s, const Vector3d&) {
   const Box b = world_box(require(s, "stove", "stove_spray_can"));
   const Vector3d c = b.centre();
   const double can_below_tcp_m = 0.12;   // held_objects.json: the can's bottom, 12 cm below the TCP
   return {"stove_spray_can", "spray can", "stove",
-          {via({c.x(), c.y(), b.hi.z() + 0.35}), hazard({c.x(), c.y(), b.hi.z() + can_below_tcp_m + 0.015}, 1.0, 6.0),
+          {via({0.28, b.hi.y() + 0.06, 0.45}), via({c.x(), c.y(), b.hi.z() + 0.35}), hazard({c.x(), c.y(), b.hi.z() + can_below_tcp_m + 0.015}, 1.0, 6.0),
            via({c.x(), c.y(), b.hi.z() + 0.35}), via({0.40, 0.15, 0.25})}};
 }
 
