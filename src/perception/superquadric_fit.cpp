@@ -10,6 +10,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <unordered_set>
 #include <random>
 #include <stdexcept>
 
@@ -35,11 +36,20 @@ void check_points(const std::vector<Eigen::Vector3d>& points, double margin_m) {
 
 // Principal axes (columns, right-handed) and the bounding box of the points in that frame.
 Start principal_start(const std::vector<Eigen::Vector3d>& points, double scale_min) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  // Mean and scatter in one pass (shifted by the first point against cancellation).
+  const Eigen::Vector3d ref = points.front();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p - ref;
+    sum += d;
+    xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z(), yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
+  }
+  const double n = static_cast<double>(points.size());
+  const Eigen::Vector3d c = sum / n;
+  Eigen::Matrix3d cov;
+  cov << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  cov -= n * c * c.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Start s;
   s.R0 = eig.eigenvectors();
@@ -160,15 +170,18 @@ class StartSolve {
 
 std::vector<Eigen::Vector3d> fit_subset(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitOptions& o) {
   if (static_cast<int>(points.size()) <= o.max_fit_points) return points;
-  // A partial Fisher-Yates shuffle: only the first max_fit_points positions are drawn.
-  std::vector<size_t> idx(points.size());
-  std::iota(idx.begin(), idx.end(), 0);
+  // Floyd's sampling of k distinct indices: no index array over a large cloud (fresh pages are
+  // costly here).
+  const size_t n = points.size(), k = static_cast<size_t>(o.max_fit_points);
   std::mt19937_64 rng(o.seed);
+  std::unordered_set<size_t> chosen;
+  chosen.reserve(2 * k);
   std::vector<Eigen::Vector3d> subset;
-  subset.reserve(static_cast<size_t>(o.max_fit_points));
-  for (size_t i = 0; i < static_cast<size_t>(o.max_fit_points); ++i) {
-    std::swap(idx[i], idx[std::uniform_int_distribution<size_t>(i, idx.size() - 1)(rng)]);
-    subset.push_back(points[idx[i]]);
+  subset.reserve(k);
+  for (size_t j = n - k; j < n; ++j) {
+    const size_t t = std::uniform_int_distribution<size_t>(0, j)(rng);
+    const size_t pick = chosen.insert(t).second ? t : (chosen.insert(j), j);
+    subset.push_back(points[pick]);
   }
   return subset;
 }
@@ -235,17 +248,18 @@ namespace {
 std::vector<Eigen::Vector3d> points_not_surely_inside(const Superquadric& sq, const std::vector<Eigen::Vector3d>& points) {
   constexpr size_t kMinPoints = 1000;   // below this the exact test of every point is cheaper
   if (points.size() < kMinPoints || sq.eps1 > 1.0 || sq.eps2 > 1.0) return points;
-  std::vector<Eigen::Vector3f> local(points.size());
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
+  // Local coordinates are recomputed in each pass rather than stored: cheaper than fresh pages.
   const Eigen::Matrix3d Rt = sq.rotation.transpose();
+  auto local = [&](size_t i) -> Eigen::Vector3f { return (Rt * (points[i] - sq.center)).cast<float>(); };
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
   for (size_t i = 0; i < points.size(); ++i) {
-    local[i] = (Rt * (points[i] - sq.center)).cast<float>();
-    lo = lo.cwiseMin(local[i]);
-    hi = hi.cwiseMax(local[i]);
+    const Eigen::Vector3f q = local(i);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
   }
-  // About 16 points per cell, at most 32 cells along an axis.
+  // About 64 points per cell (each cell costs 8 exact tests), at most 32 cells along an axis.
   const Eigen::Vector3f extent = (hi - lo).cwiseMax(1e-6f);
-  const float cell = std::max(std::cbrt(extent.prod() * 16.0f / static_cast<float>(points.size())), extent.maxCoeff() / 32.0f);
+  const float cell = std::max(std::cbrt(extent.prod() * 64.0f / static_cast<float>(points.size())), extent.maxCoeff() / 32.0f);
   Eigen::Vector3i dims;
   for (int a = 0; a < 3; ++a) dims(a) = std::max(1, static_cast<int>(std::ceil(extent(a) / cell)));
   struct Box {
@@ -253,14 +267,16 @@ std::vector<Eigen::Vector3d> points_not_surely_inside(const Superquadric& sq, co
     bool inside = false;
   };
   std::vector<Box> boxes(static_cast<size_t>(dims.prod()));
-  std::vector<std::int32_t> cell_of(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
+  auto cell_of = [&](const Eigen::Vector3f& q) {
     int idx = 0;
-    for (int a = 2; a >= 0; --a)
-      idx = idx * dims(a) + std::clamp(static_cast<int>((local[i](a) - lo(a)) / cell), 0, dims(a) - 1);
-    cell_of[i] = idx;
-    boxes[static_cast<size_t>(idx)].lo = boxes[static_cast<size_t>(idx)].lo.cwiseMin(local[i]);
-    boxes[static_cast<size_t>(idx)].hi = boxes[static_cast<size_t>(idx)].hi.cwiseMax(local[i]);
+    for (int a = 2; a >= 0; --a) idx = idx * dims(a) + std::clamp(static_cast<int>((q(a) - lo(a)) / cell), 0, dims(a) - 1);
+    return static_cast<size_t>(idx);
+  };
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f q = local(i);
+    Box& b = boxes[cell_of(q)];
+    b.lo = b.lo.cwiseMin(q);
+    b.hi = b.hi.cwiseMax(q);
   }
   Superquadric at_origin = sq;
   at_origin.center.setZero();
@@ -277,7 +293,7 @@ std::vector<Eigen::Vector3d> points_not_surely_inside(const Superquadric& sq, co
   }
   std::vector<Eigen::Vector3d> out;
   for (size_t i = 0; i < points.size(); ++i)
-    if (!boxes[static_cast<size_t>(cell_of[i])].inside) out.push_back(points[i]);
+    if (!boxes[cell_of(local(i))].inside) out.push_back(points[i]);
   return out;
 }
 

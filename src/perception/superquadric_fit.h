@@ -33,7 +33,7 @@ struct SuperquadricFitOptions {
   // disables): the LM fit of a nearly one-dimensional cloud is ill-posed.
   double box_min_half_extent_m = 0.25;
   double box_max_flatness = 0.25;
-  double box_max_slenderness = 0.15;
+  double box_max_slenderness = 0.25;
   std::uint64_t seed = 0;
 };
 
