@@ -34,6 +34,7 @@ void register_all_commands(CLI::App& app) {
   register_llm_commands(app);
   register_bench_commands(app);
   register_map_commands(app);
+  register_video_commands(app);
 }
 
 }  // namespace semsafe::cli

@@ -26,5 +26,6 @@ void register_run_commands(CLI::App& app);
 void register_llm_commands(CLI::App& app);   // synth, eval-synth, bench table1
 void register_bench_commands(CLI::App& app);
 void register_map_commands(CLI::App& app);     // map (perception)
+void register_video_commands(CLI::App& app);   // video (MP4 replay of a logged episode)
 
 }  // namespace semsafe::cli
