@@ -78,19 +78,6 @@ void require_existing_map(const EpisodeIdentity& id, const sim::SceneDescription
     throw VideoError(map + ": the episode's map is missing (pass the cases directory it was run with)");
 }
 
-void check_options(const VideoOptions& o, const std::string& mp4_path) {
-  if (o.every < 1) throw VideoError("video options: every must be at least 1");
-  // MPEG-4 part 2 needs even frame sizes.
-  if (o.width < 16 || o.height < 16 || o.width % 2 || o.height % 2)
-    throw VideoError("video options: width and height must be even and at least 16 (got " + std::to_string(o.width) + "x" +
-                     std::to_string(o.height) + ")");
-  if (!(o.fps >= 0) || !std::isfinite(o.fps)) throw VideoError("video options: fps must be positive (or 0 for real time)");
-  if (!(o.h_far > 0)) throw VideoError("video options: h_far must be positive");
-  if ((o.camera_position - o.camera_lookat).norm() < 1e-3)
-    throw VideoError("video options: camera position and look-at point coincide");
-  if (fs::path(mp4_path).extension() != ".mp4") throw VideoError(mp4_path + ": the video file must end in .mp4");
-}
-
 // MuJoCo's free camera from a position and a look-at point.
 render::CameraView camera_view(const Eigen::Vector3d& position, const Eigen::Vector3d& lookat) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
@@ -145,9 +132,22 @@ cv::VideoWriter open_writer(const std::string& path, const std::string& target, 
 
 }  // namespace
 
+void check_video_options(const VideoOptions& o, const std::string& mp4_path) {
+  if (o.every < 1) throw VideoError("video options: every must be at least 1");
+  // MPEG-4 part 2 needs even frame sizes.
+  if (o.width < 16 || o.height < 16 || o.width % 2 || o.height % 2)
+    throw VideoError("video options: width and height must be even and at least 16 (got " + std::to_string(o.width) + "x" +
+                     std::to_string(o.height) + ")");
+  if (!(o.fps >= 0) || !std::isfinite(o.fps)) throw VideoError("video options: fps must be positive (or 0 for real time)");
+  if (!(o.h_far > 0)) throw VideoError("video options: h_far must be positive");
+  if ((o.camera_position - o.camera_lookat).norm() < 1e-3)
+    throw VideoError("video options: camera position and look-at point coincide");
+  if (fs::path(mp4_path).extension() != ".mp4") throw VideoError(mp4_path + ": the video file must end in .mp4");
+}
+
 VideoSummary write_episode_video(const std::string& dir, const std::string& mp4_path, const VideoOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  check_options(o, mp4_path);
+  check_video_options(o, mp4_path);
   const EpisodeIdentity id = read_identity(dir + "/config.json");
 
   // Scene, model and envelopes exactly as run_episode builds them from the same inputs.

@@ -34,6 +34,10 @@ struct VideoSummary {
   double seconds = 0.0;             // wall time of rebuilding, rendering and encoding
 };
 
+// Throws VideoError if the options or the path (it must end in .mp4) cannot make a video: lets a
+// caller such as `semsafe run --video` refuse before it runs the episode.
+void check_video_options(const VideoOptions& options, const std::string& mp4_path);
+
 // Reads episode_dir/{config.json, context.json, steps.jsonl} (as written by run_episode with
 // log_steps), rebuilds the scene, model and envelopes the episode used (its pipeline: ground truth,
 // or the map it perceived, which must still be in cases_dir), and writes the video to

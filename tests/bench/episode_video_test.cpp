@@ -262,6 +262,12 @@ TEST(BadVideoInput, OutputOtherThanMp4IsRefused) {
   EXPECT_FALSE(fs::exists(tmp.file("video.avi")));
 }
 
+TEST(BadVideoInput, OptionsCanBeCheckedBeforeTheEpisodeRuns) {
+  EXPECT_NO_THROW(check_video_options(small(), "run/video.mp4"));
+  EXPECT_THROW(check_video_options(small(), "run/video.avi"), VideoError);
+  EXPECT_THROW(check_video_options(small(0), "run/video.mp4"), VideoError);
+}
+
 TEST(BadVideoInput, OddFrameSizeIsRefused) {
   test::TempDir tmp;
   VideoOptions o = small();
