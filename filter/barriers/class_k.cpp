@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace semsafe::filter {
 
@@ -19,7 +20,12 @@ std::optional<ClassKShape> parse_class_k_shape(std::string_view name) {
 
 double ClassK::operator()(double h) const {
   const double shaped = shape == ClassKShape::kQuadratic ? h * std::fabs(h) : h;
-  return std::clamp(weight * gamma * shaped, -kAlphaCap, kAlphaCap);
+  const double alpha = weight * gamma * shaped;
+  // Far side: +inf, not a cap. A capped alpha made a far row of a thin object bind (its gradient,
+  // like h = g - 1, grows without bound: a 2 mm string 0.5 m away blocked the approach); with
+  // b = -inf no command violates the row and ConstraintRows drops it.
+  if (alpha > kAlphaCap) return std::numeric_limits<double>::infinity();
+  return std::max(alpha, -kAlphaCap);   // a deeply violated barrier still asks for a finite push back
 }
 
 bool ClassK::valid() const {

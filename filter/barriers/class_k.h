@@ -19,7 +19,8 @@ struct ClassK {
   double gamma = 1.0;    // gain; units 1/s (linear) or 1/(s * h-unit) (quadratic)
   double weight = 1.0;   // caution weight w in (0, 1]: alpha_c = w * alpha
 
-  // weight * gamma * shape(h); clamped to +-1e12 so that a far barrier gives a finite, inactive row.
+  // weight * gamma * shape(h); +inf above 1e12 (a far barrier: its row can never bind and is
+  // dropped), at least -1e12 (a deeply violated one asks for a finite push back).
   double operator()(double h) const;
   ClassK with_weight(double w) const { ClassK k = *this; k.weight = w; return k; }
   // gamma > 0, weight in (0, 1], both finite.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace semsafe::filter {
 namespace {
@@ -45,10 +46,17 @@ TEST(ClassK, IsStrictlyIncreasing) {
   }
 }
 
-TEST(ClassK, HugeBarrierValuesGiveFiniteAlpha) {
+TEST(ClassK, AFarBarrierGivesInfiniteAlphaSoItsRowCanNeverBind) {
   ClassK k;
-  EXPECT_TRUE(std::isfinite(k(1e299)));
+  EXPECT_EQ(k(1e299), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(k(1e7), std::numeric_limits<double>::infinity());   // 1e14 > the 1e12 bound
+  EXPECT_DOUBLE_EQ(k(1e5), 1e10);                                // below it: exact
+}
+
+TEST(ClassK, ADeeplyViolatedBarrierGivesAFiniteNegativeAlpha) {
+  ClassK k;
   EXPECT_TRUE(std::isfinite(k(-1e299)));
+  EXPECT_LT(k(-1e299), 0.0);
 }
 
 TEST(ClassK, RejectsNonPositiveGainAndWeightOutsideUnitInterval) {

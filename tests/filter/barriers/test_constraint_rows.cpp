@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <stdexcept>
 
 namespace semsafe::filter {
@@ -39,6 +41,14 @@ TEST(ConstraintRows, DropsARowThatHoldsEverywhereInTheBoxButCountsIt) {
 TEST(ConstraintRows, KeepsARowWithNaNSoTheSolverRejectsIt) {
   ConstraintRows rows = unit_box_rows(2);
   EXPECT_TRUE(rows.append(RowVector7d::Unit(0), NAN, {BarrierKind::kLimit, &kName, 0, NAN, -1, -1}));
+}
+
+// A far row of a thin object: enormous gradient, alpha(h) beyond its bound (+inf).
+TEST(ConstraintRows, ARowWithMinusInfiniteRightHandSideIsDroppedWhateverItsGradient) {
+  ConstraintRows rows = unit_box_rows(2);
+  EXPECT_FALSE(rows.append(RowVector7d::Constant(1e20), -std::numeric_limits<double>::infinity(),
+                           {BarrierKind::kEnvironment, &kName, 0, 1e19, -1, -1}));
+  EXPECT_EQ(rows.size(), 0);
 }
 
 TEST(ConstraintRows, ThrowsRatherThanDropBeyondCapacity) {

@@ -73,7 +73,9 @@ TEST(SemanticBarrier, GroupReportsTheSmallestMemberValue) {
   SemanticBarrier barrier({{"laptop_above", {far, region_below_ready()}, ClassK{}}}, HeldObject{});
   std::vector<double> groups;
   const auto rows = rows_at(barrier, to_vector(fr3::kReady), {}, &groups);
-  EXPECT_DOUBLE_EQ(groups[0], std::min(rows.at("h_sem_laptop_above_m0").h, rows.at("h_sem_laptop_above_m1").h));
+  // The far member (2 m away) has alpha beyond its bound: its row can never bind and is not offered.
+  EXPECT_EQ(rows.count("h_sem_laptop_above_m0"), 0u);
+  EXPECT_DOUBLE_EQ(groups[0], rows.at("h_sem_laptop_above_m1").h);
   EXPECT_DOUBLE_EQ(testing::evaluate_at(barrier, to_vector(fr3::kReady))[0], groups[0]);
 }
 
