@@ -20,8 +20,10 @@ struct FilterSettings {
   ClassK alpha_lim{ClassKShape::kLinear, 5.0, 1.0};
   double caution_weight = 0.25;   // alpha_c = w alpha (paper: h^2/4) for objects with caution
   // Rotation cost weights (w1, w2) of w_rot' L_rot, used when the context constrains rotation,
-  // in 1/s^2 so that w |psi|^2 compares with |u - u_cmd|^2 in (rad/s)^2.
-  Eigen::Vector2d w_rot_constrained = Eigen::Vector2d(2000.0, 2000.0);
+  // in 1/s^2 so that w |psi|^2 compares with |u - u_cmd|^2 in (rad/s)^2. The paper gives no
+  // value; 280 reproduces its Fig. 5 median reduction (sweep in results/README.md; 2000 nearly
+  // locked the wrist: 96 %).
+  Eigen::Vector2d w_rot_constrained = Eigen::Vector2d(280.0, 280.0);
   double joint_margin_rad = 0.02;       // h_lim = distance to the limit minus this
   double velocity_scale = 1.0;          // fraction of the FR3 (position-dependent) velocity limits
   double env_activation_m = 0.25;       // sphere-part pairs farther than this beyond the part's box: no row
