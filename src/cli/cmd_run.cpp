@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "bench/runner/episode.h"
+#include "bench/runner/episode_video.h"
 #include "cli/commands.h"
 
 namespace semsafe::cli {
@@ -10,8 +11,8 @@ namespace semsafe::cli {
 void register_run_commands(CLI::App& app) {
   struct Options {
     runner::EpisodeConfig episode;
-    std::string filter = "semantic", filter_mode = "enforce", op, config, backend, out;
-    int steps = 0;
+    std::string filter = "semantic", filter_mode = "enforce", op, config, backend, out, video;
+    int steps = 0, video_every = 1;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("run", "Run one closed-loop episode through the safety filter");
@@ -29,6 +30,9 @@ void register_run_commands(CLI::App& app) {
   cmd->add_option("--config", opt->config, "Run configuration JSON (robot, filter, teleop, episode)");
   cmd->add_option("--backend", opt->backend, "Override the configuration's robot backend (mujoco, franka)");
   cmd->add_option("--out", opt->out, "Output directory")->required();
+  cmd->add_option("--video", opt->video,
+                  "Also write an MP4 replay (fixed camera, envelopes coloured by h, CBF overlay; semsafe video)");
+  cmd->add_option("--video-every", opt->video_every, "Draw every n-th step in the video")->check(CLI::PositiveNumber);
   cmd->callback([opt] {
     run_guarded("run", [opt] {
       auto& e = opt->episode;
@@ -40,12 +44,23 @@ void register_run_commands(CLI::App& app) {
         throw std::runtime_error("--filter-mode: unknown mode '" + opt->filter_mode + "' (enforce, monitor)");
       e.monitor = opt->filter_mode == "monitor";
       if (!opt->op.empty()) e.operator_kind = opt->op;
+      runner::VideoOptions video;
+      video.every = opt->video_every;
+      if (!opt->video.empty()) {
+        if (!e.log_steps)
+          throw std::runtime_error("--video needs the step log (the configuration sets episode.log_steps false)");
+        runner::check_video_options(video, opt->video);   // before the episode, not after it
+      }
       const auto s = runner::run_episode(e, opt->out);
       std::printf("run: %s held=%s filter=%s%s seed=%llu: %d steps, min h sem %.4g env %.4g self %.4g lim %.4g, "
                   "relaxed %d, safe stops %d -> %s\n",
                   e.scene.c_str(), e.held.c_str(), runner::to_string(e.filter), e.monitor ? " (monitor)" : "",
                   static_cast<unsigned long long>(e.seed), e.steps, s.min_h_sem, s.min_h_env, s.min_h_self,
                   s.min_h_lim, s.relaxed_steps, s.safe_stops, opt->out.c_str());
+      if (!opt->video.empty()) {
+        const auto v = runner::write_episode_video(opt->out, opt->video, video);
+        std::printf("run: video %s: %d frames at %.0f fps (%.1f s)\n", opt->video.c_str(), v.frames, v.fps, v.seconds);
+      }
       return 0;
     });
   });

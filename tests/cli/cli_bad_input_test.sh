@@ -43,6 +43,9 @@ expect_error franka_backend "franka" run --config "$tmp/franka.json" --steps 1 -
 expect_error map_without_dir "needs 'map_dir'" run --config "$tmp/map_without_dir.json" --out "$tmp/out"
 expect_error broken_run_config "broken_run.json: not valid JSON" run --config "$tmp/broken_run.json" --out "$tmp/out"
 expect_error unknown_operator "unknown operator 'ghost'" run --operator ghost --steps 1 --out "$tmp/out"
+echo '{"episode": {"log_steps": false}}' >"$tmp/no_log.json"
+expect_error video_not_mp4 ".mp4" run --steps 1 --video "$tmp/v.avi" --out "$tmp/out"
+expect_error video_without_log "--video needs the step log" run --config "$tmp/no_log.json" --video "$tmp/v.mp4" --out "$tmp/out"
 
 if "$semsafe" --help | grep -q render; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL help lists render"; fi
 
