@@ -170,8 +170,6 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   const auto env = envelopes::build_envelopes(objects, context, envelope_workspace(scene), *fitter);
 
   // The configured backend: the simulated arm, or the real FR3 with the same filter and context.
-  // Violations are counted against the scene description on either (on the real arm that is the
-  // described scene, not a measurement of it).
   const std::unique_ptr<robot::RobotBackend> backend = robot::make_backend(config.robot, sim_model.get());
   const double dt = backend->control_period_s();
   filter::FilterSettings settings = config.filter_settings;
