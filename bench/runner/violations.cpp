@@ -192,7 +192,7 @@ GroundTruthChecker::GroundTruthChecker(const sim::SceneDescription& scene, const
     }
   }
   for (const auto& part : held.parts)
-    for (const auto& s : part.sample_surface(settings.held_spacing_m)) held_points_tcp_.push_back(part.pose * s);
+    for (const auto& s : part.sample_surface(settings.held_spacing_m)) held_points_tcp_.push_back(s);   // already posed
   for (int a = 0; a < spheres_.size(); ++a)
     for (int b = a + 1; b < spheres_.size(); ++b)
       if (!fr3::self_collision_excluded(spheres_.body(a), spheres_.body(b))) self_pairs_.emplace_back(a, b);

@@ -105,6 +105,8 @@ class GroundTruthChecker {
   bool limits_violated(const filter::Vector7d& q) const;
 
   const std::vector<TrueRegion>& regions() const { return regions_; }
+  // The held object's true surface samples in the TCP frame.
+  const std::vector<Eigen::Vector3d>& held_points_tcp() const { return held_points_tcp_; }
 
  private:
   ViolationSettings settings_;

@@ -2,6 +2,10 @@
 // primitives (with the tolerance), robot spheres against true geometry, self pairs, joint limits.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include <limits>
+
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/violations.h"
 #include "core/fr3_spec.h"
@@ -148,6 +152,25 @@ TEST_F(BooksCup, FoldingTheArmOntoItselfIsASelfCollision) {
   q[1] = 1.8;
   q[5] = 0.44;
   EXPECT_TRUE(checker.check(q).self);
+}
+
+// The held points are the held object's surface where the gripper holds it: the knife's blade
+// ends 0.21 m from the TCP, not further (its parts' poses are applied once).
+TEST(GroundTruthChecker, HeldPointsLieOnTheHeldObjectsSurfaceInTheTcpFrame) {
+  const auto held = sim::load_held_object("knife");
+  const GroundTruthChecker checker(sim::load_scene("books", 1), held, context::SemanticContext{});
+  ASSERT_FALSE(checker.held_points_tcp().empty());
+  double reach = 0.0;
+  for (const auto& x : checker.held_points_tcp()) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& part : held.parts) nearest = std::min(nearest, std::fabs(part.distance(x)));
+    EXPECT_LT(nearest, 1e-9);
+    reach = std::max(reach, x.norm());
+  }
+  double expected = 0.0;
+  for (const auto& part : held.parts)
+    for (const auto& c : part.sample_surface(0.01)) expected = std::max(expected, c.norm());
+  EXPECT_NEAR(reach, expected, 1e-9);
 }
 
 TEST(ViolationCounts, PercentagesAreOfStepsAndKindsAreCountedSeparately) {
