@@ -376,7 +376,7 @@ int merge_runs(const std::vector<std::string>& dirs, const std::string& out_dir)
       }
       core::make_directories(dst.string());
       // summary.json last: its presence marks the merged episode complete.
-      for (const char* name : {"config.json", "context.json", "angular_speed.json", "steps.jsonl", "summary.json"})
+      for (const char* name : {"config.json", "context.json", "angular_speed.json", "steps.jsonl", "summary.csv", "summary.json"})
         if (fs::exists(src / name))
           core::write_file_atomic((dst / name).string(), core::read_text_file((src / name).string()));
       ++merged;

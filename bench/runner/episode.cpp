@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <iterator>
 #include <optional>
 
 #include "bench/runner/episode_log.h"
@@ -78,6 +79,39 @@ void apply_episode_section(const nlohmann::json& e, const std::string& where, Ep
   }
   c.adversarial_speed_m_s = json_number(e, "adversarial_speed_m_s", c.adversarial_speed_m_s, where);
   c.log_steps = json_bool(e, "log_steps", c.log_steps, where);
+}
+
+// One header line and one value line of the summary's scalar figures, for spreadsheets.
+std::string summary_csv(const nlohmann::json& s) {
+  auto field = [](const nlohmann::json& v) -> std::string {
+    if (v.is_null()) return "";
+    if (v.is_string()) {
+      std::string q = "\"";
+      for (char c : v.get<std::string>()) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return q + "\"";
+    }
+    return v.dump();
+  };
+  const nlohmann::json& v = s["violations"];   // null without ground truth
+  auto pct = [&](const char* key) { return v.is_null() ? nlohmann::json() : v[key]; };
+  const std::pair<const char*, nlohmann::json> columns[] = {
+      {"scene", s["scene"]}, {"held", s["held"]}, {"filter", s["filter"]}, {"monitor", s["monitor"]},
+      {"seed", s["seed"]}, {"steps", s["steps"]}, {"violation_pct", pct("any_pct")},
+      {"violation_sem_pct", pct("sem_pct")}, {"violation_env_pct", pct("env_pct")},
+      {"violation_self_pct", pct("self_pct")}, {"violation_lim_pct", pct("lim_pct")},
+      {"task_completion", s["task_completion"]}, {"time_to_goal_s", s["time_to_goal_s"]},
+      {"deviation_mean", s["deviation_mean"]}, {"relaxed_steps", s["relaxed_steps"]}, {"safe_stops", s["safe_stops"]},
+      {"filter_step_us_p50", s["filter_step_us"]["p50"]}, {"filter_step_us_p99", s["filter_step_us"]["p99"]}};
+  std::string header, values;
+  for (std::size_t i = 0; i < std::size(columns); ++i) {
+    if (i > 0) {
+      header += ',';
+      values += ',';
+    }
+    header += columns[i].first;
+    values += field(columns[i].second);
+  }
+  return header + "\n" + values + "\n";
 }
 
 }  // namespace
@@ -321,6 +355,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"tcp_angular_speed", to_json(percentiles(angular_speed))},
             {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()},
             {"pipeline", pipeline_used}, {"start_violates", start_violates}, {"warnings", warnings}};
+  core::write_file_atomic(out_dir + "/summary.csv", summary_csv(s.json));
   core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/config.json", to_json(config).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/summary.json", s.json.dump(2) + "\n");

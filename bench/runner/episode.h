@@ -64,7 +64,7 @@ struct EpisodeSummary {
 };
 
 // Runs the episode and writes out_dir/{steps.jsonl (if log_steps), angular_speed.json (if
-// log_angular_speed), context.json, config.json, summary.json} (each atomically; summary.json
+// log_angular_speed), summary.csv (the scalar figures), context.json, config.json, summary.json} (each atomically; summary.json
 // last, so its presence marks a complete episode). Each step is also checked against the ground
 // truth (violations.h) whatever the filter: summary "violations", and "violates" in steps.jsonl.
 // On a backend other than mujoco there is no ground truth: summary "violations" is null and

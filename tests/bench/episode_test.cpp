@@ -3,6 +3,7 @@
 // determinism and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -208,6 +209,30 @@ TEST(EpisodeErrors, AMalformedConfigFileIsNamed) {
 
 TEST(EpisodeErrors, AMissingGroundTruthRowIsAnErrorNotASilentlySafeContext) {
   EXPECT_THROW(ground_truth_context(default_cases_path(), "plutonium rod", {"laptop"}), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace semsafe::runner
+
+namespace semsafe::runner {
+namespace {
+
+TEST(EpisodeCsv, OneHeaderAndOneRowWithTheSummarysFigures) {
+  const test::TempDir tmp;
+  EpisodeConfig c;
+  c.scene = "books";
+  c.held = "cup of water";
+  c.steps = 20;
+  const auto s = run_episode(c, tmp.file("e"));
+  std::ifstream in(tmp.file("e") + "/summary.csv");
+  std::string header, row, extra;
+  ASSERT_TRUE(std::getline(in, header));
+  ASSERT_TRUE(std::getline(in, row));
+  EXPECT_FALSE(std::getline(in, extra));
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
+  EXPECT_EQ(header.rfind("scene,held,filter,", 0), 0u);
+  EXPECT_EQ(row.rfind("\"books\",\"cup of water\",\"semantic\",", 0), 0u);
+  EXPECT_NE(row.find("," + nlohmann::json(s.json["violations"]["any_pct"]).dump() + ","), std::string::npos);
 }
 
 }  // namespace
