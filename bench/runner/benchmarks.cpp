@@ -42,6 +42,16 @@ BenchOutcome run_and_report(const BatchSpec& spec, const BenchOptions& options,
   return out;
 }
 
+// The summaries of every job; false (and which are missing in *message) when some are incomplete.
+bool complete_summaries(const std::vector<EpisodeJob>& jobs, const std::string& out_dir,
+                        std::vector<nlohmann::json>* summaries, std::string* message) {
+  std::vector<std::string> missing;
+  *summaries = collect_summaries(jobs, out_dir, &missing);
+  if (missing.empty()) return true;
+  *message = missing_message(missing);
+  return false;
+}
+
 }  // namespace
 
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args, std::string* reason) {
@@ -66,12 +76,8 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
 }
 
 bool write_table2_reports(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, std::string* message) {
-  std::vector<std::string> missing;
-  const auto summaries = collect_summaries(jobs, out_dir, &missing);
-  if (!missing.empty()) {
-    *message = missing_message(missing);
-    return false;
-  }
+  std::vector<nlohmann::json> summaries;
+  if (!complete_summaries(jobs, out_dir, &summaries, message)) return false;
   const auto records = table2_records(summaries);
   core::write_file_atomic(out_dir + "/table2.json", records.dump(2) + "\n");
   core::write_file_atomic(out_dir + "/table2.md",
@@ -286,12 +292,8 @@ bool write_fig6_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
 }
 
 bool write_table3_reports(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, std::string* message) {
-  std::vector<std::string> missing;
-  const auto summaries = collect_summaries(jobs, out_dir, &missing);
-  if (!missing.empty()) {
-    *message = missing_message(missing);
-    return false;
-  }
+  std::vector<nlohmann::json> summaries;
+  if (!complete_summaries(jobs, out_dir, &summaries, message)) return false;
   for (const auto& job : jobs) task_of(job);   // completions mean something only for a task policy
   const auto records = table3_records(summaries);
   core::write_file_atomic(out_dir + "/table3.json", records.dump(2) + "\n");

@@ -139,14 +139,8 @@ std::string prepare_case_map(const sim::SceneDescription& scene, const PipelineS
                              const std::string& cases_dir) {
   const std::string map_dir = case_map_dir(cases_dir, scene.name, scene.seed);
   if (fs::exists(map_dir + "/map.json")) return map_dir;
-  render::RenderSettings rs;
-  rs.width = p.width;
-  rs.height = p.height;
-  rs.frames = p.frames;
-  rs.seed = scene.seed;
-  rs.depth_noise = p.noise;
-  rs.pose_noise_m = p.noise ? p.pose_noise_m : 0.0;
-  rs.pose_noise_deg = p.noise ? p.pose_noise_deg : 0.0;
+  const render::RenderSettings rs =
+      render::scan_settings(p.width, p.height, p.frames, scene.seed, p.noise, p.pose_noise_m, p.pose_noise_deg);
   const std::string dataset_dir = fs::path(map_dir).parent_path().string() + "/dataset";
   render::render_dataset(scene, rs, dataset_dir);
   const auto dataset = perception::RgbdDataset::open(dataset_dir);

@@ -53,14 +53,8 @@ int run_map(const MapOptions& o) {
   std::string dataset_dir = o.dataset;
   if (!o.scene.empty()) {
     const sim::SceneDescription scene = sim::load_scene(o.scene, o.seed);
-    render::RenderSettings rs;
-    rs.width = o.width;
-    rs.height = o.height;
-    rs.frames = o.frames;
-    rs.seed = o.seed;
-    rs.depth_noise = o.noise;
-    rs.pose_noise_m = o.noise ? o.pose_noise_m : 0.0;
-    rs.pose_noise_deg = o.noise ? o.pose_noise_deg : 0.0;
+    const render::RenderSettings rs =
+        render::scan_settings(o.width, o.height, o.frames, o.seed, o.noise, o.pose_noise_m, o.pose_noise_deg);
     dataset_dir = (fs::path(o.out) / "dataset").string();
     const auto summary = render::render_dataset(scene, rs, dataset_dir);
     std::printf("map: rendered %s: %d frames (%dx%d%s) in %.2f s -> %s\n", scene.name.c_str(), summary.frames, o.width,

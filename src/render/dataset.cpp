@@ -130,4 +130,17 @@ DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSe
   return summary;
 }
 
+RenderSettings scan_settings(int width, int height, int frames, std::uint64_t seed, bool noise, double pose_noise_m,
+                             double pose_noise_deg) {
+  RenderSettings rs;
+  rs.width = width;
+  rs.height = height;
+  rs.frames = frames;
+  rs.seed = seed;
+  rs.depth_noise = noise;
+  rs.pose_noise_m = noise ? pose_noise_m : 0.0;
+  rs.pose_noise_deg = noise ? pose_noise_deg : 0.0;
+  return rs;
+}
+
 }  // namespace semsafe::render

@@ -25,6 +25,11 @@ struct RenderSettings {
   std::optional<OrbitSettings> orbit;      // default: the scene's own scan orbit
 };
 
+// The settings of a scan at size width x height: depth noise and the given camera-pose noise when
+// `noise`, none otherwise; `seed` seeds the noise.
+RenderSettings scan_settings(int width, int height, int frames, std::uint64_t seed, bool noise, double pose_noise_m,
+                             double pose_noise_deg);
+
 struct DatasetSummary {
   int frames = 0;
   double seconds = 0.0;                    // wall time of rendering and writing
