@@ -25,12 +25,6 @@ const nlohmann::json& require(const nlohmann::json& j, const char* key, const st
   return j[key];
 }
 
-std::string underscored(std::string s) {
-  for (char& c : s)
-    if (c == ' ' || c == '/') c = '_';
-  return s;
-}
-
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(core::read_text_file(path)); }
 
 // What must agree between two runs of one episode (timings are left out).

@@ -23,12 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string underscored(std::string s) {
-  for (char& c : s)
-    if (c == ' ' || c == '/') c = '_';
-  return s;
-}
-
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -122,6 +116,12 @@ nlohmann::json to_json(const PipelineSettings& p) {
   return {{"envelopes", to_string(p.envelopes)}, {"context", to_string(p.context)}, {"map_dir", p.map_dir},
           {"fitter", p.fitter}, {"frames", p.frames}, {"width", p.width}, {"height", p.height}, {"noise", p.noise},
           {"pose_noise_m", p.pose_noise_m}, {"pose_noise_deg", p.pose_noise_deg}, {"llm", p.llm}};
+}
+
+std::string underscored(std::string s) {
+  for (char& c : s)
+    if (c == ' ' || c == '/') c = '_';
+  return s;
 }
 
 bool uses_scan(const PipelineSettings& p) { return p.envelopes == EnvelopeSource::kPerception; }

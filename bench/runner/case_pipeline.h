@@ -49,6 +49,9 @@ PipelineSettings parse_pipeline_settings(const nlohmann::json& j, const std::str
 nlohmann::json to_json(const PipelineSettings& p);
 bool uses_scan(const PipelineSettings& p);    // the scene must be rendered and mapped
 
+// A name as a path or id component: spaces and slashes become '_' ("cup of water" -> cup_of_water).
+std::string underscored(std::string s);
+
 // Where a case's artifacts live under cases_dir: the map of a (scene, seed) and the context of a
 // (scene, seed, held object).
 std::string case_map_dir(const std::string& cases_dir, const std::string& scene, std::uint64_t seed);
