@@ -126,8 +126,18 @@
     <exclude body1="link4" body2="link6"/>
     <exclude body1="link4" body2="link7"/>
     <exclude body1="link5" body2="link7"/>
+    <exclude body1="hand" body2="link3"/>
+    <exclude body1="hand" body2="link4"/>
     <exclude body1="hand" body2="link6"/>
     <exclude body1="left_finger" body2="right_finger"/>
+    <exclude body1="left_finger" body2="link3"/>
+    <exclude body1="left_finger" body2="link4"/>
+    <exclude body1="left_finger" body2="link6"/>
+    <exclude body1="left_finger" body2="link7"/>
+    <exclude body1="right_finger" body2="link3"/>
+    <exclude body1="right_finger" body2="link4"/>
+    <exclude body1="right_finger" body2="link6"/>
+    <exclude body1="right_finger" body2="link7"/>
   </contact>
 
   <tendon>
