@@ -52,6 +52,19 @@ void write_geom(std::ostringstream& x, const std::string& name, const Primitive&
     << "/>\n";
 }
 
+// A scene part: its geom, and for a top plane a visual-only geom plus an invisible plane (group 3,
+// hidden in renders) on its top face.
+void write_scene_part(std::ostringstream& x, const std::string& name, const Primitive& p,
+                      const Eigen::Isometry3d& relative) {
+  if (p.collision == PartCollision::kGeom) return write_geom(x, name, p, relative, "");
+  write_geom(x, name, p, relative, " contype=\"0\" conaffinity=\"0\"");
+  if (p.collision != PartCollision::kTopPlane) return;
+  const Eigen::Vector3d top = relative * Eigen::Vector3d(0, 0, p.size.z());
+  x << "      <geom name=\"" << xml_escape(name) << "/plane\" type=\"plane\" size=\"" << num(p.size.x()) << " "
+    << num(p.size.y()) << " 0.05\" pos=\"" << vec(top) << "\" quat=\"" << quat(relative.linear())
+    << "\" group=\"3\" rgba=\"0 0 0 0\"/>\n";
+}
+
 }  // namespace
 
 std::string object_body_name(const std::string& object_name) { return "obj_" + object_name; }
@@ -77,8 +90,7 @@ std::string scene_mjcf(const SceneDescription& scene, const MjcfOptions& o) {
   for (const auto& obj : scene.objects) {
     x << "    <body name=\"" << xml_escape(object_body_name(obj.name)) << "\" pos=\""
       << vec(obj.pose.translation()) << "\" quat=\"" << quat(obj.pose.linear()) << "\">\n";
-    for (const auto& part : obj.parts)
-      write_geom(x, obj.name + "/" + part.name, part, obj.pose.inverse() * part.pose, "");
+    for (const auto& part : obj.parts) write_scene_part(x, obj.name + "/" + part.name, part, obj.pose.inverse() * part.pose);
     x << "    </body>\n";
   }
   x << "  </worldbody>\n</mujoco>\n";

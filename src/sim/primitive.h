@@ -16,6 +16,15 @@ enum class PrimitiveType { kBox, kCylinder, kSphere, kEllipsoid };
 std::string_view to_string(PrimitiveType t);
 std::optional<PrimitiveType> parse_primitive_type(std::string_view s);
 
+// How the physics collides a scene part. MuJoCo 2.2.2 culls pairs only by bounding spheres, so a
+// table top's 1 m sphere sends every link to a convex (MPR) test each step; the plane of its top
+// face collides analytically and is exact wherever nothing passes beneath the top.
+enum class PartCollision {
+  kGeom,       // the part itself
+  kTopPlane,   // a box as the plane of its +z face (table and counter tops)
+  kNone,       // not at all (e.g. a cabinet body under a top plane)
+};
+
 struct Primitive {
   std::string name;                                      // e.g. "screen"
   PrimitiveType type = PrimitiveType::kBox;
@@ -23,10 +32,14 @@ struct Primitive {
   Eigen::Vector3d size = Eigen::Vector3d::Constant(0.05);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();   // part frame in world (or in a parent frame)
   std::array<float, 4> rgba = {0.7f, 0.7f, 0.7f, 1.0f};
+  PartCollision collision = PartCollision::kGeom;        // physics only; checks use the true shape
 
   bool contains(const Eigen::Vector3d& x) const;          // x in the same frame as pose
   // Signed distance approximation: exact for spheres and boxes outside, a bound elsewhere; m.
   double distance(const Eigen::Vector3d& x) const;
+  // A cheap lower bound of distance(x) from x's distance to the part's centre alone: when it is
+  // already far enough, distance() need not be evaluated. m.
+  double distance_lower_bound(const Eigen::Vector3d& x) const;
   double volume() const;                                  // m^3
   // Deterministic surface samples with roughly spacing_m between neighbours (at least a few per face).
   std::vector<Eigen::Vector3d> sample_surface(double spacing_m) const;

@@ -59,6 +59,15 @@ std::vector<Primitive> parse_parts(const nlohmann::json& j, const std::string& w
       if (!c.is_array() || c.size() != 4) throw SceneError(here + ": 'rgba' must be 4 numbers");
       for (int k = 0; k < 4; ++k) p.rgba[k] = c[k].get<float>();
     }
+    const auto collision = pj.value("collision", std::string("geom"));
+    if (collision == "top_plane") {
+      if (p.type != PrimitiveType::kBox) throw SceneError(here + ": 'collision' 'top_plane' needs a box");
+      p.collision = PartCollision::kTopPlane;
+    } else if (collision == "none") {
+      p.collision = PartCollision::kNone;
+    } else if (collision != "geom") {
+      throw SceneError(here + ": unknown 'collision' '" + collision + "' (geom, top_plane, none)");
+    }
     parts.push_back(p);
   }
   return parts;

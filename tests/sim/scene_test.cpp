@@ -110,6 +110,50 @@ TEST(Scenes, HeldObjectHangsFromTheTcp) {
   mj_deleteData(d);
 }
 
+TEST(Scenes, TableTopsCollideAsAnInvisiblePlaneOnTheirTopFace) {
+  const auto sim = SimModel::build(load_scene("books"), load_held_object("none"));
+  const mjModel* m = sim->model();
+  const int box = mj_name2id(m, mjOBJ_GEOM, "table/top");
+  const int plane = mj_name2id(m, mjOBJ_GEOM, "table/top/plane");
+  ASSERT_GE(box, 0);
+  ASSERT_GE(plane, 0);
+  EXPECT_EQ(m->geom_contype[box] | m->geom_conaffinity[box], 0);   // drawn, not collided
+  EXPECT_EQ(m->geom_type[plane], mjGEOM_PLANE);
+  EXPECT_EQ(m->geom_group[plane], 3);                               // hidden in renders
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  EXPECT_NEAR(d->geom_xpos[3 * plane + 2], 0.0, 1e-9);              // the top face of the box
+  mj_deleteData(d);
+}
+
+TEST(Scenes, TheTableTopPlaneHoldsUpAnArmDrivenIntoIt) {
+  const auto scene = parse_scene(R"({"name": "bare_table", "objects": [{"name": "table", "label": "table",
+      "support": true, "pos": [0.45, 0, 0], "parts": [{"name": "top", "type": "box", "size": [0.6, 0.75, 0.02],
+      "pos": [0, 0, -0.02], "collision": "top_plane"}]}]})",
+                                 "bare_table.json", 0);
+  const auto sim = SimModel::build(scene, load_held_object("none"));
+  const mjModel* m = sim->model();
+  mjData* d = mj_makeData(m);
+  mj_resetDataKeyframe(m, d, sim->keyframe("ready"));
+  d->ctrl[1] += 1.8;   // shoulder forward and elbow open: the servo targets lie inside the table
+  d->ctrl[3] += 1.4;
+  const int plane = mj_name2id(m, mjOBJ_GEOM, "table/top/plane");
+  bool touched = false;
+  double deepest = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    mj_step(m, d);
+    for (int c = 0; c < d->ncon; ++c) {
+      if (d->contact[c].geom1 != plane && d->contact[c].geom2 != plane) continue;
+      touched = true;
+      deepest = std::min(deepest, d->contact[c].dist);
+    }
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_GT(deepest, -0.03);   // m: soft contact pushed at the torque limits, well within the 4 cm top
+  EXPECT_GT(d->site_xpos[3 * sim->tcp_site() + 2], 0.0);
+  mj_deleteData(d);
+}
+
 TEST(Scenes, ModelIdentityNamesSceneSeedAndHeldObject) {
   const auto sim = SimModel::build(load_scene("books", 3), load_held_object("knife"));
   EXPECT_NE(sim->identity().find("scene=books"), std::string::npos);
@@ -152,6 +196,24 @@ TEST(SceneErrors, NonPositiveSizeIsRejected) {
                 "x.json", 0);
   });
   EXPECT_NE(msg.find("'size' must be positive"), std::string::npos) << msg;
+}
+
+TEST(SceneErrors, UnknownCollisionKindIsRejected) {
+  const auto msg = error_of([] {
+    parse_scene(R"({"name":"x","objects":[{"name":"a","label":"a","pos":[0,0,0],
+                    "parts":[{"type":"box","size":[1,1,1],"collision":"mesh"}]}]})",
+                "x.json", 0);
+  });
+  EXPECT_NE(msg.find("unknown 'collision' 'mesh'"), std::string::npos) << msg;
+}
+
+TEST(SceneErrors, TopPlaneCollisionNeedsABox) {
+  const auto msg = error_of([] {
+    parse_scene(R"({"name":"x","objects":[{"name":"a","label":"a","pos":[0,0,0],
+                    "parts":[{"type":"sphere","size":[0.1],"collision":"top_plane"}]}]})",
+                "x.json", 0);
+  });
+  EXPECT_NE(msg.find("'top_plane' needs a box"), std::string::npos) << msg;
 }
 
 TEST(SceneErrors, DuplicateObjectNamesAreRejected) {
