@@ -14,10 +14,26 @@ constexpr double kSamplingAllowance = 1.02;
 
 double signed_pow(double c, double e) { return (c < 0 ? -1.0 : 1.0) * std::pow(std::fabs(c), e); }
 
-// Points p + r n on the offset surface, n the outward unit normal at surface point p.
-std::vector<Eigen::Vector3d> offset_surface(const geometry::Superquadric& s, double r) {
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(kLatitudes * kLongitudes + 2);
+// Whether s contains every point; if not, the points it does contain are removed. Growing a
+// superquadric only adds to it (g decreases in every scale), so once a growth k fails (k becomes
+// the search's lower end) the points inside it are inside every growth still to be tried, and the
+// remaining checks shrink to the few bulging points.
+bool contains_all_else_drop(const geometry::Superquadric& s, std::vector<Eigen::Vector3d>& points) {
+  std::vector<char> inside(points.size());
+  bool all = true;
+  for (std::size_t i = 0; i < points.size(); ++i) all &= (inside[i] = s.inside_outside(points[i]) <= 1.0);
+  if (all) return true;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!inside[i]) points[kept++] = points[i];
+  points.resize(kept);
+  return false;
+}
+
+}  // namespace
+
+ClearanceInflator::ClearanceInflator(const geometry::Superquadric& s) : s_(s) {
+  surface_.reserve(kLatitudes * kLongitudes + 2);
   Eigen::Vector3d grad;
   for (int i = 0; i <= kLatitudes; ++i) {
     const double eta = -kPi / 2 + kPi * i / kLatitudes;
@@ -31,32 +47,38 @@ std::vector<Eigen::Vector3d> offset_surface(const geometry::Superquadric& s, dou
       s.inside_outside(p, grad);
       const double norm = grad.norm();
       if (!(norm > 0.0) || !std::isfinite(norm)) continue;
-      out.push_back(p + r * grad / norm);
+      surface_.push_back(p);
+      gradient_.push_back(grad);
+      gradient_norm_.push_back(norm);
     }
   }
+}
+
+std::vector<Eigen::Vector3d> ClearanceInflator::offset_surface(double r) const {
+  std::vector<Eigen::Vector3d> out(surface_.size());
+  for (std::size_t i = 0; i < surface_.size(); ++i) out[i] = surface_[i] + r * gradient_[i] / gradient_norm_[i];
   return out;
 }
 
-bool contains_all(const geometry::Superquadric& s, const std::vector<Eigen::Vector3d>& points) {
-  return std::all_of(points.begin(), points.end(), [&](const Eigen::Vector3d& p) { return s.inside_outside(p) <= 1.0; });
-}
-
-}  // namespace
-
-geometry::Superquadric inflate_for_clearance(const geometry::Superquadric& s, double r) {
-  if (!(r > 0.0)) return s;
-  const std::vector<Eigen::Vector3d> offset = offset_surface(s, r);
-  if (contains_all(s.inflated(r), offset)) return s.inflated(kSamplingAllowance * r);
+geometry::Superquadric ClearanceInflator::inflate(double r) const {
+  if (!(r > 0.0)) return s_;
+  std::vector<Eigen::Vector3d> outside = offset_surface(r);   // not inside the lower end's growth
+  if (contains_all_else_drop(s_.inflated(r), outside)) return s_.inflated(kSamplingAllowance * r);
   double lo = 1.0, hi = 2.0;
-  while (!contains_all(s.inflated(hi * r), offset) && hi < 1e3) {
+  while (hi < 1e3 && !contains_all_else_drop(s_.inflated(hi * r), outside)) {
     lo = hi;
     hi *= 2.0;
   }
   for (int it = 0; it < 12; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (contains_all(s.inflated(mid * r), offset) ? hi : lo) = mid;
+    (contains_all_else_drop(s_.inflated(mid * r), outside) ? hi : lo) = mid;
   }
-  return s.inflated(kSamplingAllowance * hi * r);
+  return s_.inflated(kSamplingAllowance * hi * r);
+}
+
+geometry::Superquadric inflate_for_clearance(const geometry::Superquadric& s, double r) {
+  if (!(r > 0.0)) return s;
+  return ClearanceInflator(s).inflate(r);
 }
 
 }  // namespace semsafe::filter

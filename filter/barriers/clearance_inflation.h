@@ -7,9 +7,26 @@
 
 #include "geometry/superquadric.h"
 
+#include <vector>
+
 namespace semsafe::filter {
 
 // Returns s.inflated(k * r) with the smallest sampled k >= 1 (r >= 0, m; s.valid()).
 geometry::Superquadric inflate_for_clearance(const geometry::Superquadric& s, double r);
+
+// The same for one superquadric and many radii (a link's spheres): the surface samples and their
+// normals, which do not depend on r, are computed once.
+class ClearanceInflator {
+ public:
+  explicit ClearanceInflator(const geometry::Superquadric& s);   // s.valid()
+  geometry::Superquadric inflate(double r) const;                 // == inflate_for_clearance(s, r)
+
+ private:
+  std::vector<Eigen::Vector3d> offset_surface(double r) const;   // points p + r n
+
+  geometry::Superquadric s_;
+  std::vector<Eigen::Vector3d> surface_, gradient_;   // surface samples p and dg/dx there
+  std::vector<double> gradient_norm_;
+};
 
 }  // namespace semsafe::filter

@@ -22,6 +22,7 @@ EnvironmentCollisionBarrier::EnvironmentCollisionBarrier(std::vector<CollisionOb
         throw std::invalid_argument("environment object " + obj.name + ": part " + std::to_string(p) + " is not a valid superquadric");
       }
       std::map<double, int> grown_for_radius;
+      const ClearanceInflator inflator(obj.parts[p]);
       for (int k = 0; k < spheres.num_bodies(); ++k) {
         const int body = spheres.body_id(k);
         const std::string body_name = body == kHeldBody ? "held" : fr3::body_name(body);
@@ -30,7 +31,7 @@ EnvironmentCollisionBarrier::EnvironmentCollisionBarrier(std::vector<CollisionOb
         for (int i : spheres.body_spheres(k)) {
           auto it = grown_for_radius.find(spheres.radius(i));
           if (it == grown_for_radius.end()) {
-            const geometry::Superquadric g = inflate_for_clearance(obj.parts[p], spheres.radius(i));
+            const geometry::Superquadric g = inflator.inflate(spheres.radius(i));
             grown_.push_back({g, g.scale.norm()});
             it = grown_for_radius.emplace(spheres.radius(i), static_cast<int>(grown_.size()) - 1).first;
           }

@@ -78,5 +78,31 @@ TEST(ClearanceInflation, ZeroRadiusLeavesTheShape) {
   EXPECT_EQ(inflate_for_clearance(s, 0.0).scale, s.scale);
 }
 
+TEST(ClearanceInflation, OneInflatorServesEveryRadiusAsTheSingleCallWould) {
+  geometry::Superquadric s;
+  s.scale = Eigen::Vector3d(0.25, 0.04, 0.12);
+  s.eps1 = 0.4;
+  s.eps2 = 1.6;
+  s.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const ClearanceInflator inflator(s);
+  for (double r : {0.0, 0.02, 0.045, 0.06, 0.09}) {
+    const geometry::Superquadric a = inflator.inflate(r), b = inflate_for_clearance(s, r);
+    EXPECT_EQ(a.scale, b.scale) << "r " << r;
+    EXPECT_EQ(a.center, b.center) << "r " << r;
+  }
+}
+
+TEST(ClearanceInflation, GrowthIsMonotonicInTheRadius) {
+  geometry::Superquadric s;
+  s.scale = Eigen::Vector3d(0.3, 0.01, 0.2);
+  const ClearanceInflator inflator(s);
+  Eigen::Vector3d previous = s.scale;
+  for (double r = 0.01; r < 0.1; r += 0.01) {
+    const Eigen::Vector3d scale = inflator.inflate(r).scale;
+    EXPECT_TRUE((scale.array() > previous.array()).all()) << "r " << r;
+    previous = scale;
+  }
+}
+
 }  // namespace
 }  // namespace semsafe::filter
