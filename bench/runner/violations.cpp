@@ -209,11 +209,15 @@ bool GroundTruthChecker::semantic_violated(const std::vector<Eigen::Vector3d>& p
 bool GroundTruthChecker::environment_violated(const std::vector<Eigen::Vector3d>& centres,
                                               const std::vector<double>& radii,
                                               const std::vector<Eigen::Vector3d>& held_points) const {
+  // The centre-distance bound settles most (sphere, part) pairs without the exact distance.
+  auto closer_than = [](const sim::Primitive& part, const Eigen::Vector3d& x, double limit) {
+    return part.distance_lower_bound(x) < limit && part.distance(x) < limit;
+  };
   for (const auto& part : obstacles_) {
     for (std::size_t i = 0; i < centres.size(); ++i)
-      if (part.distance(centres[i]) < radii[i] - settings_.tolerance_m) return true;
+      if (closer_than(part, centres[i], radii[i] - settings_.tolerance_m)) return true;
     for (const auto& x : held_points)
-      if (part.distance(x) < -settings_.tolerance_m) return true;
+      if (closer_than(part, x, -settings_.tolerance_m)) return true;
   }
   return false;
 }

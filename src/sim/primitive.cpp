@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace semsafe::sim {
 namespace {
@@ -65,6 +66,17 @@ double Primitive::distance(const Eigen::Vector3d& x) const {
     }
   }
   return 0.0;
+}
+
+double Primitive::distance_lower_bound(const Eigen::Vector3d& x) const {
+  const double d = (x - pose.translation()).norm();
+  switch (type) {
+    case PrimitiveType::kBox: return d - size.norm();   // the circumradius: every boundary point is within it
+    case PrimitiveType::kCylinder: return d - std::hypot(size.x(), size.z());
+    case PrimitiveType::kSphere: return d - size.x();
+    case PrimitiveType::kEllipsoid: return (d / size.maxCoeff() - 1.0) * size.minCoeff();   // as distance()'s k >= d / a_max
+  }
+  return -std::numeric_limits<double>::infinity();
 }
 
 double Primitive::volume() const {

@@ -53,6 +53,23 @@ TEST(Primitive, ContainsAgreesWithTheSignOfDistance) {
     }
 }
 
+TEST(Primitive, DistanceLowerBoundNeverExceedsTheDistance) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (const auto& p : catalogue())
+    for (int i = 0; i < 5000; ++i) {
+      const Eigen::Vector3d x = p.pose.translation() + Eigen::Vector3d(u(rng), u(rng), u(rng));
+      EXPECT_LE(p.distance_lower_bound(x), p.distance(x) + 1e-12) << to_string(p.type);
+    }
+}
+
+TEST(Primitive, DistanceLowerBoundIsCloseToTheDistanceFarAway) {
+  for (const auto& p : catalogue()) {   // a bound that culls nothing would be useless
+    const Eigen::Vector3d far = p.pose.translation() + Eigen::Vector3d(3, 0, 0);
+    EXPECT_GT(p.distance_lower_bound(far), 0.25 * p.distance(far)) << to_string(p.type);
+  }
+}
+
 TEST(Primitive, BoundingBoxEnclosesTheSurface) {
   for (const auto& p : catalogue()) {
     Eigen::Vector3d lo, hi;
