@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <future>
+#include <map>
+#include <memory>
 #include <mutex>
-#include <set>
 #include <thread>
 
 #include "bench/runner/ground_truth_context.h"
@@ -228,54 +230,59 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
   for (auto& t : threads) t.join();
 }
 
-// The case stage before any episode: each (scene, seed) scan mapped once, then each (scene, seed,
-// held) context made once, so the three filters of a case share the same map and context (a remote
-// LLM need not answer twice alike). Failures are recorded against every job of the case.
-void prepare_cases(const std::vector<EpisodeJob*>& todo, const BatchOptions& options, BatchResult& result,
-                   std::vector<std::string>& failed_ids) {
-  std::vector<EpisodeJob*> maps, contexts;
-  std::set<std::string> seen_maps, seen_contexts;
-  for (EpisodeJob* job : todo) {
-    const auto& c = job->config;
-    const std::string key = c.scene + "#" + std::to_string(c.seed);
-    if (uses_scan(c.pipeline) && seen_maps.insert(key).second) maps.push_back(job);
-    if (c.context_path.empty() && c.pipeline.context == ContextSource::kSynthesised &&
-        seen_contexts.insert(key + "#" + c.held).second)
-      contexts.push_back(job);
+// Each case's inputs are made once, by the first episode that needs them, while the other episodes
+// of the case wait for them; so the three filters of a case share one map, context and envelope set
+// (a remote LLM need not answer twice alike), and the cores never idle in a separate case stage.
+// Scans are keyed apart (scene, seed, scan settings), so that no two threads render into one folder.
+// A failure is remembered and given to every episode of its case.
+class CaseCache {
+ public:
+  std::shared_ptr<const CaseInputs> get(const EpisodeConfig& c, const std::string& out_dir) {
+    const CaseSource source = case_source(c, out_dir);
+    const auto scene = sim::load_scene(c.scene, c.seed);
+    const nlohmann::json key = {{"scene", c.scene}, {"seed", c.seed}, {"held", c.held}, {"pipeline", to_json(c.pipeline)},
+                                {"cases_dir", source.cases_dir}, {"cases_path", source.cases_path},
+                                {"spacing", c.surface_spacing_m}, {"context", c.context_path}};
+    return once(inputs_, key.dump(), [&] {
+      if (uses_scan(c.pipeline))
+        once(maps_, case_map_dir(source.cases_dir, c.scene, c.seed, c.pipeline),
+             [&] { return std::make_shared<const std::string>(prepare_case_map(scene, c.pipeline, source.cases_dir)); });
+      return std::make_shared<const CaseInputs>(prepare_case_inputs(scene, source, &synthesis_));
+    });
   }
-  if (maps.empty() && contexts.empty()) return;
-  if (options.progress)
-    std::printf("case stage: %zu scan(s) to map, %zu context(s) to synthesise\n", maps.size(), contexts.size());
-  std::mutex mutex;
-  auto fail = [&](const EpisodeJob& job, const std::string& what) {
-    std::lock_guard<std::mutex> lock(mutex);
-    result.failures.push_back("case " + job.config.scene + " seed " + std::to_string(job.config.seed) + ": " + what);
-    for (const EpisodeJob* other : todo)
-      if (other->config.scene == job.config.scene && other->config.seed == job.config.seed)
-        failed_ids.push_back(other->id);
-  };
-  const auto t0 = Clock::now();
-  parallel_for(maps.size(), options.jobs, [&](std::size_t i) {
-    const auto& c = maps[i]->config;
-    try {
-      prepare_case_map(sim::load_scene(c.scene, c.seed), c.pipeline, c.cases_dir);
-    } catch (const std::exception& e) {
-      fail(*maps[i], e.what());
+
+ private:
+  template <class T>
+  using Slots = std::map<std::string, std::shared_future<std::shared_ptr<const T>>>;
+
+  // make() for the first caller of a key, its result (or exception) for every caller.
+  template <class T, class Make>
+  std::shared_ptr<const T> once(Slots<T>& slots, const std::string& key, Make make) {
+    std::promise<std::shared_ptr<const T>> promise;
+    std::shared_future<std::shared_ptr<const T>> future;
+    bool first = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = slots.find(key);
+      first = it == slots.end();
+      if (first) it = slots.emplace(key, promise.get_future().share()).first;
+      future = it->second;
     }
-  });
-  for (EpisodeJob* job : contexts) {   // cheap offline; a remote model has its own concurrency
-    const auto& c = job->config;
-    try {
-      const auto scene = sim::load_scene(c.scene, c.seed);
-      case_context(scene, c.held, case_objects(scene, c.pipeline, c.cases_dir, c.surface_spacing_m, nullptr),
-                   c.pipeline, c.cases_path.empty() ? default_cases_path() : c.cases_path, c.cases_dir, nullptr);
-    } catch (const std::exception& e) {
-      fail(*job, e.what());
+    if (first) {
+      try {
+        promise.set_value(make());
+      } catch (...) {
+        promise.set_exception(std::current_exception());
+      }
     }
+    return future.get();
   }
-  if (options.progress)
-    std::printf("case stage: done in %.1f s\n", std::chrono::duration<double>(Clock::now() - t0).count());
-}
+
+  std::mutex mutex_;
+  std::mutex synthesis_;   // one context synthesis at a time: a remote model has its own limits
+  Slots<std::string> maps_;
+  Slots<CaseInputs> inputs_;
+};
 
 }  // namespace
 
@@ -299,13 +306,7 @@ BatchResult run_batch(const std::vector<EpisodeJob>& jobs, const std::string& ou
   if (options.progress)
     std::printf("%zu episodes: %d complete, %zu to run on %d thread(s)\n", jobs.size(), result.skipped, todo.size(),
                 std::max(1, options.jobs));
-  std::vector<std::string> case_failed;
-  prepare_cases(todo, options, result, case_failed);
-  todo.erase(std::remove_if(todo.begin(), todo.end(),
-                            [&](const EpisodeJob* j) {
-                              return std::find(case_failed.begin(), case_failed.end(), j->id) != case_failed.end();
-                            }),
-             todo.end());
+  CaseCache cases;
   Progress progress(static_cast<int>(todo.size()), options.progress);
   std::mutex mutex;
   parallel_for(todo.size(), options.jobs, [&](std::size_t i) {
@@ -313,7 +314,9 @@ BatchResult run_batch(const std::vector<EpisodeJob>& jobs, const std::string& ou
     const auto t0 = Clock::now();
     std::string line;
     try {
-      const auto s = run_episode(job.config, episode_dir(out_dir, job.id));
+      const std::string dir = episode_dir(out_dir, job.id);
+      const auto inputs = cases.get(job.config, dir);
+      const auto s = run_episode(job.config, dir, inputs.get());
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s: %.1f%% of steps violate, %.1f s", job.id.c_str(),
                     s.violations.pct(s.violations.any), std::chrono::duration<double>(Clock::now() - t0).count());

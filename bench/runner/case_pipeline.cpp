@@ -6,6 +6,7 @@
 
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/ground_truth_objects.h"
+#include "core/hash.h"
 #include "core/io.h"
 #include "envelopes/bounding_fitter.h"
 #include "envelopes/tightest_fitter.h"
@@ -69,7 +70,18 @@ double number_field(const nlohmann::json& j, const char* key, double fallback, c
 }
 
 std::string map_source_dir(const PipelineSettings& p, const std::string& cases_dir, const sim::SceneDescription& scene) {
-  return p.envelopes == EnvelopeSource::kMap ? p.map_dir : case_map_dir(cases_dir, scene.name, scene.seed);
+  return p.envelopes == EnvelopeSource::kMap ? p.map_dir : case_map_dir(cases_dir, scene.name, scene.seed, p);
+}
+
+std::string case_dir(const std::string& cases_dir, const std::string& scene, std::uint64_t seed) {
+  return cases_dir + "/" + underscored(scene) + "__" + std::to_string(seed);
+}
+
+std::string short_hash(const nlohmann::json& j) { return core::hex64(core::fnv1a64(j.dump())).substr(0, 8); }
+
+nlohmann::json scan_key(const PipelineSettings& p) {   // the settings a map depends on
+  return {{"frames", p.frames}, {"width", p.width}, {"height", p.height}, {"noise", p.noise},
+          {"pose_noise_m", p.pose_noise_m}, {"pose_noise_deg", p.pose_noise_deg}};
 }
 
 }  // namespace
@@ -126,22 +138,25 @@ std::string underscored(std::string s) {
 
 bool uses_scan(const PipelineSettings& p) { return p.envelopes == EnvelopeSource::kPerception; }
 
-std::string case_map_dir(const std::string& cases_dir, const std::string& scene, std::uint64_t seed) {
-  return cases_dir + "/" + underscored(scene) + "__" + std::to_string(seed) + "/map";
+std::string case_map_dir(const std::string& cases_dir, const std::string& scene, std::uint64_t seed,
+                         const PipelineSettings& p) {
+  return case_dir(cases_dir, scene, seed) + "/map__" + short_hash(scan_key(p));
 }
 
 std::string case_context_path(const std::string& cases_dir, const std::string& scene, std::uint64_t seed,
-                              const std::string& held) {
-  return cases_dir + "/" + underscored(scene) + "__" + std::to_string(seed) + "/context__" + underscored(held) + ".json";
+                              const std::string& held, const PipelineSettings& p) {
+  // The context is synthesised from the map's labels, so the scan settings are part of its key.
+  const nlohmann::json key = {{"scan", scan_key(p)}, {"llm", p.llm}};
+  return case_dir(cases_dir, scene, seed) + "/context__" + underscored(held) + "__" + short_hash(key) + ".json";
 }
 
 std::string prepare_case_map(const sim::SceneDescription& scene, const PipelineSettings& p,
                              const std::string& cases_dir) {
-  const std::string map_dir = case_map_dir(cases_dir, scene.name, scene.seed);
+  const std::string map_dir = case_map_dir(cases_dir, scene.name, scene.seed, p);
   if (fs::exists(map_dir + "/map.json")) return map_dir;
   const render::RenderSettings rs =
       render::scan_settings(p.width, p.height, p.frames, scene.seed, p.noise, p.pose_noise_m, p.pose_noise_deg);
-  const std::string dataset_dir = fs::path(map_dir).parent_path().string() + "/dataset";
+  const std::string dataset_dir = map_dir + ".dataset";
   render::render_dataset(scene, rs, dataset_dir);
   const auto dataset = perception::RgbdDataset::open(dataset_dir);
   const auto inputs = perception::default_inputs(dataset);
@@ -191,7 +206,7 @@ context::SemanticContext case_context(const sim::SceneDescription& scene, const 
   for (const auto& o : objects)
     if (std::find(labels.begin(), labels.end(), o.label) == labels.end()) labels.push_back(o.label);
   if (p.context == ContextSource::kGroundTruth) return ground_truth_context(cases_path, held, labels);
-  const std::string path = case_context_path(cases_dir, scene.name, scene.seed, held);
+  const std::string path = case_context_path(cases_dir, scene.name, scene.seed, held, p);
   if (!fs::exists(path)) {
     const auto config = llm::llm_config_from_json(p.llm, "pipeline: llm");
     core::make_directories(fs::path(path).parent_path().string());
@@ -213,6 +228,23 @@ std::unique_ptr<envelopes::EnvelopeFitter> make_case_fitter(const PipelineSettin
   candidates.push_back(std::make_unique<perception::CeresSuperquadricFitter>());
   candidates.push_back(std::make_unique<envelopes::BoundingSuperquadricFitter>());
   return std::make_unique<envelopes::TightestFitter>(std::move(candidates));
+}
+
+CaseInputs prepare_case_inputs(const sim::SceneDescription& scene, const CaseSource& source,
+                               std::mutex* synthesis_lock) {
+  CaseInputs in;
+  const auto objects = case_objects(scene, source.pipeline, source.cases_dir, source.surface_spacing_m, &in.warnings);
+  if (!source.context_path.empty()) {
+    in.context = context::load_context(source.context_path);
+  } else {
+    std::unique_lock<std::mutex> lock;
+    if (synthesis_lock) lock = std::unique_lock<std::mutex>(*synthesis_lock);
+    in.context = case_context(scene, source.held, objects, source.pipeline, source.cases_path, source.cases_dir,
+                              &in.warnings);
+  }
+  const auto fitter = make_case_fitter(source.pipeline);
+  in.envelopes = envelopes::build_envelopes(objects, in.context, envelope_workspace(scene), *fitter);
+  return in;
 }
 
 }  // namespace semsafe::runner

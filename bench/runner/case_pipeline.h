@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -52,11 +53,13 @@ bool uses_scan(const PipelineSettings& p);    // the scene must be rendered and 
 // A name as a path or id component: spaces and slashes become '_' ("cup of water" -> cup_of_water).
 std::string underscored(std::string s);
 
-// Where a case's artifacts live under cases_dir: the map of a (scene, seed) and the context of a
-// (scene, seed, held object).
-std::string case_map_dir(const std::string& cases_dir, const std::string& scene, std::uint64_t seed);
+// Where a case's artifacts live under cases_dir: the map of a (scene, seed, scan settings) and the
+// context of a (scene, seed, held object, context settings). The settings go into the names as a
+// short hash, so cases of one batch that scan or reason differently never share an artifact.
+std::string case_map_dir(const std::string& cases_dir, const std::string& scene, std::uint64_t seed,
+                         const PipelineSettings& p);
 std::string case_context_path(const std::string& cases_dir, const std::string& scene, std::uint64_t seed,
-                              const std::string& held);
+                              const std::string& held, const PipelineSettings& p);
 
 // Renders and maps the scene unless a complete map is already there (map.json is written last);
 // returns the map directory. Throws with a one-line message.
@@ -80,5 +83,31 @@ context::SemanticContext case_context(const sim::SceneDescription& scene, const 
 
 // The envelope fitter the settings name.
 std::unique_ptr<envelopes::EnvelopeFitter> make_case_fitter(const PipelineSettings& p);
+
+// Where one case's inputs come from (the case fields of an episode's configuration).
+struct CaseSource {
+  std::string held;
+  PipelineSettings pipeline;
+  std::string cases_dir;               // maps and synthesised contexts
+  std::string cases_path;              // the labelled dataset (ground-truth context)
+  double surface_spacing_m = 0.01;     // ground-truth point density
+  std::string context_path;            // a context file in place of the pipeline's; "" for none
+};
+
+// What every episode of a (scene, seed, held object) case filters with, whatever its filter mode:
+// the semantic context, the envelopes fitted to the map (or to the ground truth) for it, and the
+// warnings met on the way (map, synthesis).
+struct CaseInputs {
+  context::SemanticContext context;
+  envelopes::Envelopes envelopes;
+  std::vector<std::string> warnings;
+};
+
+// Maps the scan (unless mapped), synthesises or loads the context and fits the envelopes. A batch
+// makes them once per case and shares them; a single run makes its own. `synthesis_lock`, if any,
+// is held while the context is made (one LLM request at a time from a batch). Throws with a
+// one-line message (robot::ConfigError, perception or synthesis errors).
+CaseInputs prepare_case_inputs(const sim::SceneDescription& scene, const CaseSource& source,
+                               std::mutex* synthesis_lock = nullptr);
 
 }  // namespace semsafe::runner

@@ -182,26 +182,36 @@ nlohmann::json to_json(const EpisodeConfig& c) {
                       {"noise_m_s", c.teleop.noise_m_s}, {"rotation_rate_rad_s", c.teleop.rotation_rate_rad_s}}}};
 }
 
-EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir) {
+CaseSource case_source(const EpisodeConfig& config, const std::string& out_dir) {
+  CaseSource c;
+  c.held = config.held;
+  c.pipeline = config.pipeline;
+  c.cases_dir = config.cases_dir.empty() ? out_dir + "/case" : config.cases_dir;
+  c.cases_path = config.cases_path.empty() ? default_cases_path() : config.cases_path;
+  c.surface_spacing_m = config.surface_spacing_m;
+  c.context_path = config.context_path;
+  return c;
+}
+
+EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir, const CaseInputs* shared) {
   // Scene, model, envelopes and context: everything that can fail on bad input comes first.
   const auto scene = sim::load_scene(config.scene, config.seed);
   const auto held = sim::load_held_object(config.held);
   const auto sim_model = sim::SimModel::build(scene, held);
-  const std::string cases_dir = config.cases_dir.empty() ? out_dir + "/case" : config.cases_dir;
-  const std::string cases_path = config.cases_path.empty() ? default_cases_path() : config.cases_path;
-  std::vector<std::string> warnings;
-  const auto objects = case_objects(scene, config.pipeline, cases_dir, config.surface_spacing_m, &warnings);
+  const CaseSource source = case_source(config, out_dir);
+  std::optional<CaseInputs> own;
+  if (!shared) own = prepare_case_inputs(scene, source);
+  const CaseInputs& inputs = shared ? *shared : *own;
+  const auto& context = inputs.context;
+  const auto& env = inputs.envelopes;
+  std::vector<std::string> warnings = inputs.warnings;
   // Ground truth exists only in simulation: on the real arm the scene description is what the
   // user described, and its labels need not be in the labelled dataset.
   const bool simulated = config.robot.backend == "mujoco";
-  const auto truth = simulated ? ground_truth_context(cases_path, config.held, scene.labels()) : context::SemanticContext{};
-  const auto context = config.context_path.empty()
-                           ? case_context(scene, config.held, objects, config.pipeline, cases_path, cases_dir, &warnings)
-                           : context::load_context(config.context_path);
+  const auto truth =
+      simulated ? ground_truth_context(source.cases_path, config.held, scene.labels()) : context::SemanticContext{};
   std::optional<GroundTruthChecker> checker;
   if (simulated) checker.emplace(scene, held, truth, config.violations);
-  const auto fitter = make_case_fitter(config.pipeline);
-  const auto env = envelopes::build_envelopes(objects, context, envelope_workspace(scene), *fitter);
 
   // The configured backend: the simulated arm, or the real FR3 with the same filter and context.
   const std::unique_ptr<robot::RobotBackend> backend = robot::make_backend(config.robot, sim_model.get());
@@ -211,11 +221,14 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   const auto held_for_filter = filter_held_object(held);
   // The semantic filter always runs to report every barrier; it acts only in semantic mode.
   filter::SafetyFilter semantic(settings, filter::make_filter_scene(env, context, settings, held_for_filter));
-  envelopes::Envelopes geometric_env = env;
-  geometric_env.semantic.clear();
-  filter::SafetyFilter geometric(settings, filter::make_filter_scene(geometric_env, geometric_only(context), settings,
-                                                                      held_for_filter));
-  filter::SafetyFilter& acting = config.filter == FilterMode::kGeometric ? geometric : semantic;
+  std::optional<filter::SafetyFilter> geometric;   // the nominal filter, built only when it acts
+  if (config.filter == FilterMode::kGeometric) {
+    envelopes::Envelopes geometric_env = env;
+    geometric_env.semantic.clear();
+    geometric.emplace(settings,
+                      filter::make_filter_scene(geometric_env, geometric_only(context), settings, held_for_filter));
+  }
+  filter::SafetyFilter& acting = geometric ? *geometric : semantic;
   const bool filtering = config.filter != FilterMode::kNone && !config.monitor;
 
   filter::DiffIk ik(config.ik);
@@ -228,7 +241,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   if (!start_violates.empty())
     warnings.push_back("the episode starts in violation (" + nlohmann::json(start_violates).dump() + ")");
   semantic.capture_desired_rotation(q0);
-  geometric.capture_desired_rotation(q0);
+  if (geometric) geometric->capture_desired_rotation(q0);
   const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s};
   const std::unique_ptr<Operator> teleop =
       make_operator(operator_spec, scene, kin.origin(filter::kFrameTcp), config.seed);

@@ -63,6 +63,10 @@ struct EpisodeSummary {
   ViolationCounts violations;          // against the true geometry and the dataset's context
 };
 
+// Where the inputs of config's case come from (maps and contexts under config.cases_dir, or
+// out_dir/case when that is empty).
+CaseSource case_source(const EpisodeConfig& config, const std::string& out_dir);
+
 // Runs the episode and writes out_dir/{steps.jsonl (if log_steps), angular_speed.json (if
 // log_angular_speed), summary.csv (the scalar figures), context.json, config.json, summary.json} (each atomically; summary.json
 // last, so its presence marks a complete episode). Each step is also checked against the ground
@@ -70,7 +74,8 @@ struct EpisodeSummary {
 // On a backend other than mujoco there is no ground truth: summary "violations" is null and
 // steps carry no "violates". Everything that can fail on bad input (scene, context, map, envelopes) is done before the
 // backend is created, so a configuration error never reaches a moving robot. Throws with a
-// one-line message on bad input.
-EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir);
+// one-line message on bad input. `shared`: the case's inputs made once for several episodes
+// (prepare_case_inputs(scene, case_source(config, out_dir))); null: the episode makes its own.
+EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir, const CaseInputs* shared = nullptr);
 
 }  // namespace semsafe::runner

@@ -73,7 +73,7 @@ EpisodeIdentity read_identity(const std::string& path) {
 // user's back (it would write into the cases directory and could differ from what the filter saw).
 void require_existing_map(const EpisodeIdentity& id, const sim::SceneDescription& scene, const std::string& cases_dir) {
   if (!uses_scan(id.pipeline)) return;
-  const std::string map = case_map_dir(cases_dir, scene.name, id.seed) + "/map.json";
+  const std::string map = case_map_dir(cases_dir, scene.name, id.seed, id.pipeline) + "/map.json";
   if (!fs::exists(map))
     throw VideoError(map + ": the episode's map is missing (pass the cases directory it was run with)");
 }

@@ -65,12 +65,37 @@ TEST_F(ScannedBooks, EveryMappedObjectHasPartsWithEnoughPointsToFit) {
 }
 
 TEST_F(ScannedBooks, TheScanIsMappedOnceAndTheImagesAreNotKept) {
-  const std::string map_dir = case_map_dir(tmp->path(), "books", 1);
+  const std::string map_dir = case_map_dir(tmp->path(), "books", 1, small_scan());
   ASSERT_TRUE(std::filesystem::exists(map_dir + "/map.json"));
-  EXPECT_FALSE(std::filesystem::exists(std::filesystem::path(map_dir).parent_path() / "dataset"));
+  EXPECT_FALSE(std::filesystem::exists(map_dir + ".dataset"));
   const auto before = std::filesystem::last_write_time(map_dir + "/map.json");
   prepare_case_map(*scene, small_scan(), tmp->path());
   EXPECT_EQ(std::filesystem::last_write_time(map_dir + "/map.json"), before);
+}
+
+TEST_F(ScannedBooks, ScansWithOtherSettingsGetTheirOwnMapAndContext) {
+  PipelineSettings other = small_scan();
+  other.frames += 1;
+  EXPECT_NE(case_map_dir(tmp->path(), "books", 1, other), case_map_dir(tmp->path(), "books", 1, small_scan()));
+  EXPECT_NE(case_context_path(tmp->path(), "books", 1, "knife", other),
+            case_context_path(tmp->path(), "books", 1, "knife", small_scan()));
+  PipelineSettings other_llm = small_scan();
+  other_llm.llm = {{"backend", "offline"}, {"model", "x"}};
+  EXPECT_EQ(case_map_dir(tmp->path(), "books", 1, other_llm), case_map_dir(tmp->path(), "books", 1, small_scan()));
+  EXPECT_NE(case_context_path(tmp->path(), "books", 1, "knife", other_llm),
+            case_context_path(tmp->path(), "books", 1, "knife", small_scan()));
+}
+
+TEST_F(ScannedBooks, CaseInputsHoldTheContextAndTheEnvelopesFittedForIt) {
+  CaseSource source;
+  source.held = "cup of water";
+  source.pipeline = small_scan();
+  source.cases_dir = tmp->path();
+  const auto in = prepare_case_inputs(*scene, source);
+  EXPECT_EQ(in.context.held, "cup of water");
+  EXPECT_FALSE(in.envelopes.semantic.empty());
+  EXPECT_EQ(in.envelopes.environment.size(), objects->size());   // every mapped object, always
+  for (const auto& e : in.envelopes.semantic) EXPECT_TRUE(in.context.is_unsafe(e.label, e.relation)) << e.name();
 }
 
 TEST_F(ScannedBooks, TheSynthesisedContextNamesTheMapsLabelsAndIsWrittenOnce) {
@@ -79,7 +104,7 @@ TEST_F(ScannedBooks, TheSynthesisedContextNamesTheMapsLabelsAndIsWrittenOnce) {
   EXPECT_FALSE(c.unsafe_relations.empty());   // water over books is unsafe
   for (const auto& r : c.unsafe_relations)
     EXPECT_TRUE(std::any_of(objects->begin(), objects->end(), [&](const auto& o) { return o.label == r.object; }));
-  const std::string path = case_context_path(tmp->path(), "books", 1, "cup of water");
+  const std::string path = case_context_path(tmp->path(), "books", 1, "cup of water", small_scan());
   const std::string first = core::read_text_file(path);
   case_context(*scene, "cup of water", *objects, small_scan(), "", tmp->path(), nullptr);
   EXPECT_EQ(core::read_text_file(path), first);
@@ -104,7 +129,7 @@ TEST_F(ScannedBooks, SemanticFilterOnPerceivedEnvelopesKeepsTheTrueSceneFree) {
 TEST_F(ScannedBooks, ASavedMapDrivesTheEnvelopesAsOnARealRecording) {
   PipelineSettings p;
   p.envelopes = EnvelopeSource::kMap;
-  p.map_dir = case_map_dir(tmp->path(), "books", 1);
+  p.map_dir = case_map_dir(tmp->path(), "books", 1, small_scan());
   const auto from_map = case_objects(*scene, p, tmp->file("unused"), 0.01, nullptr);
   ASSERT_EQ(from_map.size(), objects->size());
   for (std::size_t i = 0; i < from_map.size(); ++i) EXPECT_EQ(from_map[i].name, (*objects)[i].name);
