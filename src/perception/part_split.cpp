@@ -1,5 +1,6 @@
 #include "perception/part_split.h"
 
+#include "perception/axis_bounds.h"
 #include "perception/point_cloud.h"
 
 #include <Eigen/Eigenvalues>
@@ -56,34 +57,78 @@ Plane refit_plane(const PointList& pts, const Plane& plane, double threshold) {
   return out;
 }
 
-bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t seed, std::vector<PointList>& out) {
+// Principal-axes box volume of a sequence of points, given as a function that calls its argument
+// on each point in order (the same sums in the same order as moments_of and principal_box_volume
+// over the materialised sequence, so a split can be judged before its parts are copied).
+template <class ForEach>
+double principal_box_volume_of(ForEach for_each) {
+  bool first = true;
+  Eigen::Vector3d ref = Eigen::Vector3d::Zero(), sum = Eigen::Vector3d::Zero();
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  size_t n = 0;
+  for_each([&](const Eigen::Vector3d& p) {
+    if (first) ref = p, first = false;
+    const Eigen::Vector3d d = p - ref;
+    sum += d;
+    xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z();
+    yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
+    ++n;
+  });
+  if (n < 2) return 0.0;
+  const Eigen::Vector3d c = sum / static_cast<double>(n);
+  Eigen::Matrix3d scatter;
+  scatter << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  scatter -= static_cast<double>(n) * c * c.transpose();
+  const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
+  AxisBounds box(R);
+  for_each([&box](const Eigen::Vector3d& p) { box.add(p); });
+  return (box.hi() - box.lo()).prod();
+}
+
+// `owned`, when not null, is `pts` itself and may be reordered and moved from: the slab part is
+// then compacted in place (no fresh copy of a 73k-point table top; new pages are costly here).
+// Nothing is copied before the split is accepted.
+bool try_split(const PointList& pts, PointList* owned, const PartSplitOptions& o, std::uint64_t seed,
+               std::vector<PointList>& out) {
   bool found = false;
   const Plane plane = fit_plane_ransac(pts, o.plane_threshold_m, o.ransac_iterations, seed, found);
   if (!found) return false;
   // The slab around the dominant plane is one part (a keyboard with its edges, a table top);
   // what is left falls apart into connected pieces (the screen, the table legs).
+  auto in_slab_part = [&](const Eigen::Vector3d& p) { return std::abs(plane.distance(p)) <= o.slab_m; };
   size_t in_slab = 0;
-  for (const auto& p : pts) in_slab += std::abs(plane.distance(p)) <= o.slab_m ? 1 : 0;
+  for (const auto& p : pts) in_slab += in_slab_part(p) ? 1 : 0;
   const size_t min_points =
       std::max<size_t>(static_cast<size_t>(o.min_part_points), static_cast<size_t>(o.min_part_fraction * pts.size()));
   if (in_slab < min_points || pts.size() - in_slab < static_cast<size_t>(o.min_part_points)) return false;
-  PointList slab, rest;
-  slab.reserve(pts.size());   // room for the crumbs of the rest: no reallocation of a large part
+  PointList rest;
   rest.reserve(pts.size() - in_slab);
-  for (const auto& p : pts) (std::abs(plane.distance(p)) <= o.slab_m ? slab : rest).push_back(p);
+  for (const auto& p : pts)
+    if (!in_slab_part(p)) rest.push_back(p);
   std::vector<PointList> pieces = connected_components(rest, o.connect_radius_m);
-  std::vector<PointList> parts, crumbs;
-  parts.push_back(std::move(slab));
+  // others[i] is part i + 1; part 0, the slab, stays a filter over pts until the split is kept.
+  std::vector<PointList> others, crumbs;
   for (auto& piece : pieces)
-    (piece.size() >= static_cast<size_t>(o.min_part_points) ? parts : crumbs).push_back(std::move(piece));
-  if (parts.size() < 2 || static_cast<int>(parts.size()) > o.max_parts) return false;
+    (piece.size() >= static_cast<size_t>(o.min_part_points) ? others : crumbs).push_back(std::move(piece));
+  if (others.empty() || static_cast<int>(others.size() + 1) > o.max_parts) return false;
+  auto for_each_in_slab = [&](auto&& f) {
+    for (const auto& p : pts)
+      if (in_slab_part(p)) f(p);
+  };
   // Crumbs stay enclosed, with the part whose bounding box is nearest to them.
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;
-  for (const auto& part : parts) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
-    for (const auto& p : part) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    boxes.emplace_back(lo, hi);
+  {
+    AxisBounds box(Eigen::Matrix3d::Identity());
+    for_each_in_slab([&box](const Eigen::Vector3d& p) { box.add(p); });
+    boxes.emplace_back(box.lo(), box.hi());
   }
+  for (const auto& part : others) {
+    AxisBounds box(Eigen::Matrix3d::Identity());
+    for (const auto& p : part) box.add(p);
+    boxes.emplace_back(box.lo(), box.hi());
+  }
+  std::vector<const PointList*> slab_crumbs;
+  size_t slab_crumb_points = 0;
   for (const auto& crumb : crumbs) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& p : crumb) c += p;
@@ -94,24 +139,61 @@ bool try_split(const PointList& pts, const PartSplitOptions& o, std::uint64_t se
       const double d = (c - c.cwiseMax(boxes[i].first).cwiseMin(boxes[i].second)).norm();
       if (d < best_d) best_d = d, best = i;
     }
-    parts[best].insert(parts[best].end(), crumb.begin(), crumb.end());
+    if (best == 0) {
+      slab_crumbs.push_back(&crumb);
+      slab_crumb_points += crumb.size();
+    } else {
+      others[best - 1].insert(others[best - 1].end(), crumb.begin(), crumb.end());
+    }
   }
+  auto for_each_of_slab_part = [&](auto&& f) {
+    for_each_in_slab(f);
+    for (const PointList* crumb : slab_crumbs)
+      for (const auto& p : *crumb) f(p);
+  };
   const double whole = principal_box_volume(pts);
-  double sum = 0.0;
-  for (const auto& part : parts) sum += principal_box_volume(part);
+  double sum = principal_box_volume_of(for_each_of_slab_part);
+  for (const auto& part : others) sum += principal_box_volume(part);
   if (!(whole > 0.0) || sum > o.max_volume_ratio * whole) return false;
-  out = std::move(parts);
+  PointList slab;
+  if (owned) {
+    size_t kept = 0;
+    for (size_t i = 0; i < owned->size(); ++i)
+      if (in_slab_part((*owned)[i])) (*owned)[kept++] = (*owned)[i];
+    owned->resize(kept);   // the crumbs below fit in the freed room: no reallocation
+    slab = std::move(*owned);
+  } else {
+    slab.reserve(in_slab + slab_crumb_points);
+    for_each_in_slab([&](const Eigen::Vector3d& p) { slab.push_back(p); });
+  }
+  for (const PointList* crumb : slab_crumbs) slab.insert(slab.end(), crumb->begin(), crumb->end());
+  out.clear();
+  out.push_back(std::move(slab));
+  for (auto& part : others) out.push_back(std::move(part));
   return true;
 }
 
-void split_recursive(PointList pts, const PartSplitOptions& o, std::uint64_t seed, std::vector<PointList>& out,
-                     int depth) {
+// Hands the leaves of the split of `pts` to leaf(points, movable) in depth-first order; `owned`
+// as in try_split (the caller's points are borrowed, the pieces of a split are owned).
+template <class Leaf>
+void split_recursive(const PointList& pts, PointList* owned, const PartSplitOptions& o, std::uint64_t seed, int depth,
+                     Leaf& leaf) {
   std::vector<PointList> parts;
-  if (depth < o.max_depth && try_split(pts, o, seed, parts)) {
-    for (size_t i = 0; i < parts.size(); ++i) split_recursive(std::move(parts[i]), o, seed * 31 + i + 1, out, depth + 1);
+  if (depth < o.max_depth && try_split(pts, owned, o, seed, parts)) {
+    for (size_t i = 0; i < parts.size(); ++i) split_recursive(parts[i], &parts[i], o, seed * 31 + i + 1, depth + 1, leaf);
     return;
   }
-  out.push_back(std::move(pts));
+  leaf(pts, owned);
+}
+
+// How many of the n points (x, y, z arrays) lie within threshold of the plane n . p + off = 0: the
+// same sum as Plane::distance (terms left to right, then the offset). Counted in doubles, which
+// vectorises (counts up to 2^53 are exact).
+size_t count_within(const double* x, const double* y, const double* z, size_t n, double nx, double ny, double nz,
+                    double off, double threshold) {
+  double count = 0.0;
+  for (size_t j = 0; j < n; ++j) count += std::abs(nx * x[j] + ny * y[j] + nz * z[j] + off) <= threshold ? 1.0 : 0.0;
+  return static_cast<size_t>(count);
 }
 
 }  // namespace
@@ -122,13 +204,20 @@ Plane fit_plane_ransac(const PointList& points, double threshold_m, int iteratio
   if (points.size() < 3) return best;
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<size_t> pick(0, points.size() - 1);
-  // Hypotheses are scored on at most 2000 sampled points: the inlier share is what matters.
-  PointList scored;
+  // Hypotheses are scored on at most 2000 sampled points: the inlier share is what matters. The
+  // scored points are held as arrays of x, y, z so that the count vectorises.
+  std::vector<double> xs, ys, zs;
+  const size_t n_scored = std::min<size_t>(points.size(), 2000);
+  xs.reserve(n_scored), ys.reserve(n_scored), zs.reserve(n_scored);
+  auto score_point = [&](const Eigen::Vector3d& p) { xs.push_back(p.x()), ys.push_back(p.y()), zs.push_back(p.z()); };
   if (points.size() <= 2000) {
-    scored = points;
+    for (const auto& p : points) score_point(p);
   } else {
-    for (int i = 0; i < 2000; ++i) scored.push_back(points[pick(rng)]);
+    for (int i = 0; i < 2000; ++i) score_point(points[pick(rng)]);
   }
+  // A hypothesis is dropped as soon as the points left cannot lift it above the best count (it
+  // would lose the strict comparison anyway): most fail within the first few blocks.
+  constexpr size_t kBlock = 64;
   size_t best_count = 0;
   for (int it = 0; it < iterations; ++it) {
     const Eigen::Vector3d& p0 = points[pick(rng)];
@@ -139,8 +228,13 @@ Plane fit_plane_ransac(const PointList& points, double threshold_m, int iteratio
     Plane cand;
     cand.normal = n.normalized();
     cand.offset = -cand.normal.dot(p0);
+    const double nx = cand.normal.x(), ny = cand.normal.y(), nz = cand.normal.z(), off = cand.offset;
     size_t count = 0;
-    for (const auto& p : scored) count += std::abs(cand.distance(p)) <= threshold_m ? 1 : 0;
+    for (size_t start = 0; start < n_scored; start += kBlock) {
+      if (count + (n_scored - start) <= best_count) break;
+      const size_t len = std::min(kBlock, n_scored - start);
+      count += count_within(xs.data() + start, ys.data() + start, zs.data() + start, len, nx, ny, nz, off, threshold_m);
+    }
     if (count > best_count) best_count = count, best = cand;
   }
   if (best_count < 3) return best;
@@ -152,13 +246,9 @@ double principal_box_volume(const PointList& points) {
   if (points.size() < 2) return 0.0;
   const Moments m = moments_of(points);
   const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m.scatter).eigenvectors();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
-  for (const auto& p : points) {
-    const Eigen::Vector3d q = R.transpose() * p;
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
-  return (hi - lo).prod();
+  AxisBounds box(R);
+  for (const auto& p : points) box.add(p);
+  return (box.hi() - box.lo()).prod();
 }
 
 std::vector<PointList> connected_components(const PointList& points, double radius_m) {
@@ -269,32 +359,42 @@ bool find_tail(const PointList& pts, const Eigen::Vector3d& axis, const PartSpli
   return found;
 }
 
-}  // namespace
-
-TailSplit find_slender_tails(const PointList& points, const PartSplitOptions& o) {
-  TailSplit out;
-  out.body = points;
-  if (!o.split_slender_tails || static_cast<int>(points.size()) < o.min_part_points + o.slender_min_points) return out;
+// The tails of find_slender_tails; `body` is filled only when a tail was cut (else the body is
+// `points` itself, not copied).
+std::vector<SlenderTail> cut_slender_tails(const PointList& points, const PartSplitOptions& o, PointList& body) {
+  std::vector<SlenderTail> tails;
+  body.clear();
+  if (!o.split_slender_tails || static_cast<int>(points.size()) < o.min_part_points + o.slender_min_points) return tails;
   // Strings hang along gravity (world z); the principal axis covers other slender appendages.
   const Eigen::Matrix3d P = principal_axes(points);
   for (const Eigen::Vector3d& axis : {Eigen::Vector3d(Eigen::Vector3d::UnitZ()), Eigen::Vector3d(P.col(0))}) {
     // A tail at each end at most: a body with a string below and a stick above is two tails.
     for (int end = 0; end < 2; ++end) {
+      const PointList& current = tails.empty() ? points : body;
       Tail t;
-      if (!find_tail(out.body, axis, o, t)) break;
+      if (!find_tail(current, axis, o, t)) break;
       SlenderTail tail;
       tail.outward = t.low_end ? Eigen::Vector3d(-axis) : axis;
       PointList rest;
-      for (const auto& p : out.body) {
+      for (const auto& p : current) {
         const double s = axis.dot(p);
         ((t.low_end ? s < t.cut : s >= t.cut) ? tail.points : rest).push_back(p);
       }
       if (tail.points.size() < static_cast<size_t>(o.slender_min_points) || rest.size() < static_cast<size_t>(o.min_part_points))
         break;
-      out.tails.push_back(std::move(tail));
-      out.body = std::move(rest);
+      tails.push_back(std::move(tail));
+      body = std::move(rest);
     }
   }
+  return tails;
+}
+
+}  // namespace
+
+TailSplit find_slender_tails(const PointList& points, const PartSplitOptions& o) {
+  TailSplit out;
+  out.tails = cut_slender_tails(points, o, out.body);
+  if (out.tails.empty()) out.body = points;
   return out;
 }
 
@@ -316,10 +416,16 @@ PointList with_extended_free_end(const SlenderTail& tail, double extension_m, do
 }
 
 std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options) {
-  TailSplit pieces = find_slender_tails(points, options);
+  PointList body;
+  std::vector<SlenderTail> tails = cut_slender_tails(points, options, body);
   std::vector<PointList> parts;
-  split_recursive(std::move(pieces.body), options, options.seed, parts, 0);
-  for (auto& t : pieces.tails) parts.push_back(std::move(t.points));
+  auto keep = [&parts](const PointList& part, PointList* movable) {
+    if (movable) parts.push_back(std::move(*movable));
+    else parts.push_back(part);
+  };
+  if (tails.empty()) split_recursive(points, nullptr, options, options.seed, 0, keep);
+  else split_recursive(body, &body, options, options.seed, 0, keep);
+  for (auto& t : tails) parts.push_back(std::move(t.points));
   return parts;
 }
 
@@ -327,18 +433,21 @@ ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, con
                                    const SuperquadricFitOptions& fit, const FloorBelow& floor_below) {
   if (points.size() < 4)
     throw std::invalid_argument("object envelope: needs at least 4 points, got " + std::to_string(points.size()));
-  TailSplit pieces = find_slender_tails(points, split);
-  std::vector<PointList> parts;
-  split_recursive(std::move(pieces.body), split, split.seed, parts, 0);
-  for (const auto& t : pieces.tails) parts.push_back(with_extended_free_end(t, split.slender_end_extension_m, split.slender_slice_m, floor_below));
   ObjectEnvelope env;
-  for (const PointList& part : parts) {
+  auto fit_part = [&](const PointList& part, PointList* /*movable*/) {
     SuperquadricFit f = fit_superquadric(part, margin_m, fit);
     env.max_growth_factor = std::max(env.max_growth_factor, f.growth_factor);
     env.max_growth_m = std::max(env.max_growth_m, f.max_growth_m);
     env.parts.push_back(f.envelope);
     env.fits.push_back(std::move(f));
-  }
+  };
+  // Parts are fitted as they come out of the split, which copies nothing it does not cut off.
+  PointList body;
+  const std::vector<SlenderTail> tails = cut_slender_tails(points, split, body);
+  if (tails.empty()) split_recursive(points, nullptr, split, split.seed, 0, fit_part);
+  else split_recursive(body, &body, split, split.seed, 0, fit_part);
+  for (const auto& t : tails)
+    fit_part(with_extended_free_end(t, split.slender_end_extension_m, split.slender_slice_m, floor_below), nullptr);
   return env;
 }
 

@@ -1,5 +1,6 @@
 #include "perception/superquadric_fit.h"
 
+#include "perception/axis_bounds.h"
 #include "perception/superquadric_residual.h"
 
 #include <ceres/ceres.h>
@@ -54,12 +55,9 @@ Start principal_start(const std::vector<Eigen::Vector3d>& points, double scale_m
   Start s;
   s.R0 = eig.eigenvectors();
   if (s.R0.determinant() < 0) s.R0.col(0) *= -1.0;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
-  for (const auto& p : points) {
-    const Eigen::Vector3d q = s.R0.transpose() * p;
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
+  AxisBounds box(s.R0);
+  for (const auto& p : points) box.add(p);
+  const Eigen::Vector3d lo = box.lo(), hi = box.hi();
   s.center_local = 0.5 * (lo + hi);
   s.scale = (0.5 * (hi - lo)).cwiseMax(scale_min);
   return s;
@@ -330,14 +328,17 @@ SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, dou
   // which scaling would turn into a large growth of the long axes.
   // Growing only enlarges the set, so only points outside raw need checking.
   double s = 1.0;
-  std::vector<Eigen::Vector3d> outside;
+  // The points outside raw, with the factor f by which raw would have to grow to contain each.
+  std::vector<std::pair<double, Eigen::Vector3d>> outside;
   for (const auto& p : points_not_surely_inside(out.raw, points)) {
     const double f = scale_factor_to_contain(out.raw, p);
-    if (f >= 1.0 - 1e-9 || out.raw.inside_outside(p) > 1.0) outside.push_back(p);
+    // f < 1 - 1e-6 puts p inside raw by far more than the rounding of inside_outside (g = f^(2/eps1)),
+    // so the second, pow-heavy test is only needed near the surface.
+    if (f >= 1.0 - 1e-9 || (f >= 1.0 - 1e-6 && out.raw.inside_outside(p) > 1.0)) outside.emplace_back(f, p);
     s = std::max(s, f);
   }
   auto all_inside = [&outside](const Superquadric& sq) {
-    for (const auto& p : outside)
+    for (const auto& [f, p] : outside)
       if (sq.inside_outside(p) > 1.0) return false;
     return true;
   };
@@ -352,7 +353,9 @@ SuperquadricFit fit_superquadric(const std::vector<Eigen::Vector3d>& points, dou
     // half-extent of raw + d_hi is at least the scaled one.
     // Points inside at the lower bound stay inside at the answer, so they leave the search.
     double lo = 0.0, hi = (scaled.scale - out.raw.scale).maxCoeff();
-    std::vector<Eigen::Vector3d> live = outside, still_out;
+    std::vector<Eigen::Vector3d> live, still_out;
+    live.reserve(outside.size());
+    for (const auto& [f, p] : outside) live.push_back(p);
     for (int it = 0; it < 30 && !live.empty(); ++it) {
       const double mid = 0.5 * (lo + hi);
       added.scale = out.raw.scale.array() + mid;
