@@ -28,3 +28,11 @@ target_include_directories(semsafe_perception SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 semsafe_library(semsafe_perception_sim
   SOURCES scene_truth.cpp
   DEPS semsafe_perception semsafe_sim)
+
+# A simulated scan mapped in memory (render -> map without PNG files): the scene's frames as
+# render_dataset writes them, so it needs the renderer; the map library itself does not.
+if(TARGET semsafe_render)
+  semsafe_library(semsafe_perception_scan
+    SOURCES scene_scan.cpp
+    DEPS semsafe_perception semsafe_render)
+endif()

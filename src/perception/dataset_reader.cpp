@@ -60,7 +60,6 @@ CameraIntrinsics read_intrinsics(const std::string& path) {
   return k;
 }
 
-// "frame_index tx ty tz qx qy qz qw" per line, '#' comments allowed.
 std::map<int, Eigen::Isometry3d> read_poses(const std::string& path) {
   std::string text;
   try {
@@ -68,36 +67,7 @@ std::map<int, Eigen::Isometry3d> read_poses(const std::string& path) {
   } catch (const core::IoError& e) {
     throw DatasetError(e.what());
   }
-  std::map<int, Eigen::Isometry3d> poses;
-  std::istringstream in(text);
-  std::string line;
-  for (int line_no = 1; std::getline(in, line); ++line_no) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
-      continue;
-    std::istringstream ls(line);
-    double index = 0, tx, ty, tz, qx, qy, qz, qw;
-    std::string extra;
-    const std::string where = path + " line " + std::to_string(line_no);
-    if (!(ls >> index >> tx >> ty >> tz >> qx >> qy >> qz >> qw) || (ls >> extra))
-      throw DatasetError(where + ": expected \"frame_index tx ty tz qx qy qz qw\"");
-    const Eigen::Vector4d q(qx, qy, qz, qw);
-    if (!q.allFinite() || !std::isfinite(tx) || !std::isfinite(ty) || !std::isfinite(tz))
-      throw DatasetError(where + ": non-finite pose");
-    if (index < 0 || index != std::floor(index)) throw DatasetError(where + ": frame index must be a non-negative integer");
-    // A quaternion only describes a rotation when it has unit norm; anything else is a scaled,
-    // non-rigid transform that would warp the map.
-    if (std::abs(q.norm() - 1.0) > 1e-3) {
-      std::ostringstream msg;
-      msg << where << ": quaternion norm " << q.norm() << " is not 1 (pose is not a rigid transform)";
-      throw DatasetError(msg.str());
-    }
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(tx, ty, tz);
-    if (!poses.emplace(static_cast<int>(index), T).second)
-      throw DatasetError(where + ": frame " + std::to_string(static_cast<int>(index)) + " has a second pose");
-  }
-  return poses;
+  return parse_poses(text, path);
 }
 
 std::vector<DatasetFrameFiles> read_associations(const std::string& dir, const std::string& path) {
@@ -167,6 +137,39 @@ std::vector<DatasetObjectInfo> read_objects(const std::string& path) {
 }
 
 }  // namespace
+
+std::map<int, Eigen::Isometry3d> parse_poses(const std::string& text, const std::string& path) {
+  std::map<int, Eigen::Isometry3d> poses;
+  std::istringstream in(text);
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+      continue;
+    std::istringstream ls(line);
+    double index = 0, tx, ty, tz, qx, qy, qz, qw;
+    std::string extra;
+    const std::string where = path + " line " + std::to_string(line_no);
+    if (!(ls >> index >> tx >> ty >> tz >> qx >> qy >> qz >> qw) || (ls >> extra))
+      throw DatasetError(where + ": expected \"frame_index tx ty tz qx qy qz qw\"");
+    const Eigen::Vector4d q(qx, qy, qz, qw);
+    if (!q.allFinite() || !std::isfinite(tx) || !std::isfinite(ty) || !std::isfinite(tz))
+      throw DatasetError(where + ": non-finite pose");
+    if (index < 0 || index != std::floor(index)) throw DatasetError(where + ": frame index must be a non-negative integer");
+    // A quaternion only describes a rotation when it has unit norm; anything else is a scaled,
+    // non-rigid transform that would warp the map.
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+      std::ostringstream msg;
+      msg << where << ": quaternion norm " << q.norm() << " is not 1 (pose is not a rigid transform)";
+      throw DatasetError(msg.str());
+    }
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(tx, ty, tz);
+    if (!poses.emplace(static_cast<int>(index), T).second)
+      throw DatasetError(where + ": frame " + std::to_string(static_cast<int>(index)) + " has a second pose");
+  }
+  return poses;
+}
 
 RgbdDataset RgbdDataset::open(const std::string& dir) {
   if (!fs::is_directory(dir)) throw DatasetError(dir + ": not a dataset folder (no such directory)");

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ struct DatasetFrameFiles {
   std::string color, depth, seg;     // paths relative to the dataset folder; seg may be empty
   Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
 };
+
+// Parses the text of poses.txt ("frame_index tx ty tz qx qy qz qw" per line, '#' comments): one
+// rigid pose per frame (the quaternion normalised). Throws DatasetError naming `path` and the line.
+std::map<int, Eigen::Isometry3d> parse_poses(const std::string& text, const std::string& path);
 
 class RgbdDataset {
  public:

@@ -21,25 +21,32 @@ DatasetInputs default_inputs(const RgbdDataset& dataset) {
   throw DatasetError(dataset.dir() + ": no segmentation: needs a masks/ folder, or seg/ images with objects.json");
 }
 
-MapResult map_dataset(const RgbdDataset& dataset, const Segmenter& segmenter, const Labeller& labeller,
-                      const PipelineOptions& options) {
+MapResult map_frames(int num_frames, const std::function<RgbdFrame(int)>& load, const CameraIntrinsics& intrinsics,
+                     const Segmenter& segmenter, const Labeller& labeller, const PipelineOptions& options,
+                     const std::string& source) {
   MapBuilder builder(options.mapper);
   int skipped = 0;
-  for (int i = 0; i < dataset.num_frames(); ++i) {
+  for (int i = 0; i < num_frames; ++i) {
     try {
-      const RgbdFrame frame = dataset.load_frame(i);
-      builder.add_frame(frame, dataset.intrinsics(), segmenter, labeller);
+      const RgbdFrame frame = load(i);
+      builder.add_frame(frame, intrinsics, segmenter, labeller);
     } catch (const std::exception& e) {
       if (!options.skip_bad_frames) throw;
       builder.add_warning(std::string("frame skipped: ") + e.what());
       ++skipped;
     }
   }
-  if (skipped == dataset.num_frames())
-    throw DatasetError(dataset.dir() + ": every frame was unusable (" + std::to_string(skipped) + " skipped)");
+  if (skipped == num_frames)
+    throw DatasetError(source + ": every frame was unusable (" + std::to_string(skipped) + " skipped)");
   MapResult map = builder.finish();
   fit_map_envelopes(map, options.envelopes);
   return map;
+}
+
+MapResult map_dataset(const RgbdDataset& dataset, const Segmenter& segmenter, const Labeller& labeller,
+                      const PipelineOptions& options) {
+  return map_frames(dataset.num_frames(), [&dataset](int i) { return dataset.load_frame(i); }, dataset.intrinsics(),
+                    segmenter, labeller, options, dataset.dir());
 }
 
 MapResult map_dataset(const RgbdDataset& dataset, const PipelineOptions& options) {

@@ -56,50 +56,90 @@ nlohmann::json settings_json(const RenderSettings& s, const OrbitSettings& orbit
 
 }  // namespace
 
+struct SceneScan::State {
+  RenderSettings settings;
+  std::unique_ptr<sim::SimModel> sim;
+  std::unique_ptr<mjData, void (*)(mjData*)> data{nullptr, mj_deleteData};
+  std::unique_ptr<Renderer> renderer;
+  OrbitSettings orbit;
+  std::vector<CameraView> views;
+  std::mt19937_64 pose_rng;
+  RgbdFrame frame;   // the renderer's float depth, reused
+  int next = 0;
+};
+
+SceneScan::SceneScan(const sim::SceneDescription& scene, const RenderSettings& s) : state_(std::make_unique<State>()) {
+  if (s.frames < 1) throw RenderError("frames must be at least 1");
+  State& st = *state_;
+  st.settings = s;
+  st.pose_rng.seed(s.seed ^ 0x9e3779b97f4a7c15ull);
+  st.sim = sim::SimModel::build(scene, sim::load_held_object(s.held));
+  const mjModel* m = st.sim->model();
+  const int key = st.sim->keyframe(s.robot_pose);
+  if (key < 0) throw RenderError("unknown robot pose keyframe '" + s.robot_pose + "' (home, ready)");
+  st.data.reset(mj_makeData(m));
+  mj_resetDataKeyframe(m, st.data.get(), key);
+  mj_forward(m, st.data.get());
+  st.renderer = std::make_unique<Renderer>(*st.sim, s.width, s.height);
+  st.orbit = s.orbit.value_or(scene.scan);
+  st.views = orbit_trajectory(st.orbit, s.frames);
+}
+
+SceneScan::~SceneScan() = default;
+
+int SceneScan::frames() const { return state_->settings.frames; }
+const Intrinsics& SceneScan::intrinsics() const { return state_->renderer->intrinsics(); }
+const OrbitSettings& SceneScan::orbit() const { return state_->orbit; }
+const std::string& SceneScan::model_identity() const { return state_->sim->identity(); }
+
+bool SceneScan::next(ScanFrame& out) {
+  State& st = *state_;
+  if (st.next >= st.settings.frames) return false;
+  const int i = st.next++;
+  st.renderer->render(st.data.get(), st.views[static_cast<size_t>(i)], st.frame);
+  if (st.settings.depth_noise)
+    apply_depth_noise(st.frame.depth_m, st.settings.noise, st.settings.seed * 1000003ull + static_cast<std::uint64_t>(i));
+  out.index = i;
+  st.frame.color.copyTo(out.color);
+  st.frame.seg.copyTo(out.seg);
+  // Millimetres, rounded; depths beyond 65.535 m cannot occur (far plane 8 m).
+  st.frame.depth_m.convertTo(out.depth_mm, CV_16UC1, 1000.0, 0.5);
+  const Eigen::Isometry3d T = perturb(st.frame.T_world_cam, st.settings.pose_noise_m, st.settings.pose_noise_deg, st.pose_rng);
+  const Eigen::Quaterniond q(T.linear());
+  std::ostringstream line;
+  line.precision(9);
+  line << i << ' ' << T.translation().x() << ' ' << T.translation().y() << ' ' << T.translation().z() << ' ' << q.x()
+       << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+  out.pose_line = line.str();
+  return true;
+}
+
 DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSettings& s,
                               const std::string& out_dir) {
   if (s.frames < 1) throw RenderError("frames must be at least 1");
   const auto start = std::chrono::steady_clock::now();
-  const auto sim = sim::SimModel::build(scene, sim::load_held_object(s.held));
-  const mjModel* m = sim->model();
-  const int key = sim->keyframe(s.robot_pose);
-  if (key < 0) throw RenderError("unknown robot pose keyframe '" + s.robot_pose + "' (home, ready)");
-  std::unique_ptr<mjData, void (*)(mjData*)> data(mj_makeData(m), mj_deleteData);
-  mj_resetDataKeyframe(m, data.get(), key);
-  mj_forward(m, data.get());
-
-  Renderer renderer(*sim, s.width, s.height);
-  const OrbitSettings orbit = s.orbit.value_or(scene.scan);
-  const auto views = orbit_trajectory(orbit, s.frames);
+  SceneScan scan(scene, s);
+  const OrbitSettings& orbit = scan.orbit();
 
   const fs::path target(out_dir);
   const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
   fs::remove_all(staging);
   for (const char* sub : {"color", "depth", "seg"}) core::make_directories((staging / sub).string());
 
-  std::mt19937_64 pose_rng(s.seed ^ 0x9e3779b97f4a7c15ull);
   std::ostringstream poses, assoc;
-  poses.precision(9);
-  RgbdFrame frame;
-  cv::Mat bgr, depth_mm;
+  ScanFrame frame;
+  cv::Mat bgr;
   try {
-    for (int i = 0; i < s.frames; ++i) {
-      renderer.render(data.get(), views[i], frame);
-      if (s.depth_noise) apply_depth_noise(frame.depth_m, s.noise, s.seed * 1000003ull + static_cast<std::uint64_t>(i));
+    while (scan.next(frame)) {
       cv::cvtColor(frame.color, bgr, cv::COLOR_RGB2BGR);
-      // Millimetres, rounded; depths beyond 65.535 m cannot occur (far plane 8 m).
-      frame.depth_m.convertTo(depth_mm, CV_16UC1, 1000.0, 0.5);
-      const std::string name = frame_name(i);
+      const std::string name = frame_name(frame.index);
       write_png((staging / "color" / name).string(), bgr);
-      write_png((staging / "depth" / name).string(), depth_mm);
+      write_png((staging / "depth" / name).string(), frame.depth_mm);
       write_png((staging / "seg" / name).string(), frame.seg);
-      const Eigen::Isometry3d T = perturb(frame.T_world_cam, s.pose_noise_m, s.pose_noise_deg, pose_rng);
-      const Eigen::Quaterniond q(T.linear());
-      poses << i << ' ' << T.translation().x() << ' ' << T.translation().y() << ' ' << T.translation().z() << ' '
-            << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
-      assoc << i << " color/" << name << " depth/" << name << " seg/" << name << '\n';
+      poses << frame.pose_line;
+      assoc << frame.index << " color/" << name << " depth/" << name << " seg/" << name << '\n';
     }
-    const Intrinsics& K = renderer.intrinsics();
+    const Intrinsics& K = scan.intrinsics();
     nlohmann::json intr = {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy},
                            {"cx", K.cx}, {"cy", K.cy}, {"depth_scale", 1000.0},
                            {"near", K.near_m}, {"far", K.far_m}};
@@ -107,7 +147,7 @@ DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSe
     for (const auto& o : scene.objects)
       objects.push_back({{"instance_id", o.instance_id}, {"name", o.name}, {"label", o.label}});
     nlohmann::json meta = {{"format", "semsafe-rgbd-1"}, {"scene", scene.name}, {"scene_seed", scene.seed},
-                           {"scene_file", scene.source_path}, {"model", sim->identity()},
+                           {"scene_file", scene.source_path}, {"model", scan.model_identity()},
                            {"frames", s.frames}, {"robot_instance_id", sim::kRobotInstance},
                            {"settings", settings_json(s, orbit)}};
     core::write_file_atomic((staging / "intrinsics.json").string(), intr.dump(2) + "\n");

@@ -1,13 +1,16 @@
 // Writes a rendered RGB-D scan of a scene in the dataset layout that perception reads (the same
-// layout a real RGB-D recording is converted to; see README "Dataset layout").
+// layout a real RGB-D recording is converted to; see README "Dataset layout"), or hands its frames,
+// exactly as written, to a caller that maps them in memory.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "render/camera_trajectory.h"
 #include "render/depth_noise.h"
+#include "render/rgbd_frame.h"
 #include "sim/scene.h"
 
 namespace semsafe::render {
@@ -29,6 +32,38 @@ struct RenderSettings {
 // `noise`, none otherwise; `seed` seeds the noise.
 RenderSettings scan_settings(int width, int height, int frames, std::uint64_t seed, bool noise, double pose_noise_m,
                              double pose_noise_deg);
+
+// One frame of a scan as render_dataset writes it.
+struct ScanFrame {
+  int index = 0;
+  cv::Mat color;            // CV_8UC3 RGB (color/NNNNNN.png holds it in BGR order)
+  cv::Mat depth_mm;         // CV_16UC1 millimetres, 0 = no measurement: depth/NNNNNN.png
+  cv::Mat seg;              // CV_16UC1 instance ids: seg/NNNNNN.png
+  std::string pose_line;    // "index tx ty tz qx qy qz qw\n" of poses.txt: the pose with its noise
+};
+
+// The scan behind render_dataset, frame by frame: depth quantised to the PNGs' 16-bit millimetres,
+// poses as the text of poses.txt, so that mapping these frames gives what mapping the files would.
+class SceneScan {
+ public:
+  // Builds the simulation and the renderer; throws RenderError / SceneError with a one-line message.
+  SceneScan(const sim::SceneDescription& scene, const RenderSettings& settings);
+  ~SceneScan();
+  SceneScan(const SceneScan&) = delete;
+  SceneScan& operator=(const SceneScan&) = delete;
+
+  int frames() const;
+  // Renders the next frame into out (buffers reused); false once every frame has been rendered.
+  // Frames come in order because the pose noise is one random sequence over the scan.
+  bool next(ScanFrame& out);
+  const Intrinsics& intrinsics() const;
+  const OrbitSettings& orbit() const;
+  const std::string& model_identity() const;   // the compiled model's identity (dataset.json "model")
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 struct DatasetSummary {
   int frames = 0;

@@ -17,9 +17,9 @@ semsafe_gtest(perception_tests
 
 # End to end on rendered scenes (OSMesa): a separate executable so that the unit tests above do not
 # need the renderer.
-if(TARGET semsafe_perception_sim)
+if(TARGET semsafe_perception_sim AND TARGET semsafe_perception_scan)
   semsafe_gtest(perception_render_tests
-    SOURCES rendered_scene_test.cpp
-    DEPS semsafe_perception_sim semsafe_render
+    SOURCES rendered_scene_test.cpp scene_scan_test.cpp
+    DEPS semsafe_perception_sim semsafe_perception_scan semsafe_render
     TIMEOUT 120)
 endif()
