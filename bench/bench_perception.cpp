@@ -73,10 +73,15 @@ BENCHMARK(BM_FuseDecodedFrames)->Unit(benchmark::kMillisecond)->Iterations(5)->U
 void BM_FuseFromFiles(benchmark::State& state) {
   Fixture& fx = fixture();
   const auto in = perception::default_inputs(*fx.dataset);
+  // As map_dataset reads them: one frame and one set of decoding buffers reused for every frame.
+  perception::RgbdFrame frame;
+  perception::RgbdDataset::FrameBuffers buffers;
   for (auto _ : state) {
     perception::MapBuilder builder;
-    for (int i = 0; i < fx.dataset->num_frames(); ++i)
-      builder.add_frame(fx.dataset->load_frame(i), fx.dataset->intrinsics(), *in.segmenter, *in.labeller);
+    for (int i = 0; i < fx.dataset->num_frames(); ++i) {
+      fx.dataset->load_frame(i, frame, buffers);
+      builder.add_frame(frame, fx.dataset->intrinsics(), *in.segmenter, *in.labeller);
+    }
     benchmark::DoNotOptimize(builder.finish());
   }
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(kFrames) * state.iterations(), benchmark::Counter::kIsRate);

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -220,7 +221,39 @@ RgbdDataset RgbdDataset::open(const std::string& dir) {
   return ds;
 }
 
+namespace {
+
+// Reads the whole file into bytes (reused from frame to frame) and decodes it into image.
+void decode_png(const std::string& path, int flags, std::vector<unsigned char>& bytes, cv::Mat& image) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw DatasetError(path + ": cannot open image");
+  bytes.clear();
+  unsigned char chunk[1 << 16];
+  for (size_t got; (got = std::fread(chunk, 1, sizeof chunk, f)) > 0;) bytes.insert(bytes.end(), chunk, chunk + got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw DatasetError(path + ": cannot read image");
+  if (bytes.empty()) throw DatasetError(path + ": cannot decode image (empty file)");
+  // Into a fresh image: imdecode into an existing one leaves it as it was (the previous frame's
+  // pixels) when the header cannot be read, and reports no error.
+  try {
+    image = cv::imdecode(bytes, flags);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  if (image.empty()) throw DatasetError(path + ": cannot decode image");
+}
+
+}  // namespace
+
 RgbdFrame RgbdDataset::load_frame(int i, bool with_color) const {
+  RgbdFrame frame;
+  FrameBuffers buffers;
+  load_frame(i, frame, buffers, with_color);
+  return frame;
+}
+
+void RgbdDataset::load_frame(int i, RgbdFrame& frame, FrameBuffers& buffers, bool with_color) const {
   if (i < 0 || i >= num_frames())
     throw DatasetError(dir_ + ": frame " + std::to_string(i) + " out of range 0.." + std::to_string(num_frames() - 1));
   const DatasetFrameFiles& files = frames_[static_cast<size_t>(i)];
@@ -231,13 +264,12 @@ RgbdFrame RgbdDataset::load_frame(int i, bool with_color) const {
       throw DatasetError(path + ": image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
                          ", intrinsics.json says " + expected);
   };
-  RgbdFrame frame;
   frame.index = files.index;
   frame.T_world_cam = files.T_world_cam;
 
   const std::string depth_path = (fs::path(dir_) / files.depth).string();
-  const cv::Mat raw = cv::imread(depth_path, cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw DatasetError(depth_path + ": cannot decode image");
+  cv::Mat& raw = buffers.depth_raw;
+  decode_png(depth_path, cv::IMREAD_UNCHANGED, buffers.file, raw);
   if (raw.type() != CV_16UC1)
     throw DatasetError(depth_path + ": depth must be a 16-bit single-channel PNG (got " +
                        std::to_string(8 * raw.elemSize1()) + "-bit, " + std::to_string(raw.channels()) +
@@ -247,20 +279,21 @@ RgbdFrame RgbdDataset::load_frame(int i, bool with_color) const {
 
   if (!files.seg.empty()) {
     const std::string seg_path = (fs::path(dir_) / files.seg).string();
-    frame.seg = cv::imread(seg_path, cv::IMREAD_UNCHANGED);
-    if (frame.seg.empty()) throw DatasetError(seg_path + ": cannot decode image");
+    decode_png(seg_path, cv::IMREAD_UNCHANGED, buffers.file, frame.seg);
     if (frame.seg.type() != CV_16UC1)
       throw DatasetError(seg_path + ": segmentation must be a 16-bit single-channel PNG");
     check_size(frame.seg, seg_path);
+  } else {
+    frame.seg.release();
   }
   if (with_color) {
     const std::string color_path = (fs::path(dir_) / files.color).string();
-    cv::Mat bgr = cv::imread(color_path, cv::IMREAD_COLOR);
-    if (bgr.empty()) throw DatasetError(color_path + ": cannot decode image");
-    check_size(bgr, color_path);
-    cv::cvtColor(bgr, frame.color, cv::COLOR_BGR2RGB);
+    decode_png(color_path, cv::IMREAD_COLOR, buffers.file, buffers.bgr);
+    check_size(buffers.bgr, color_path);
+    cv::cvtColor(buffers.bgr, frame.color, cv::COLOR_BGR2RGB);
+  } else {
+    frame.color.release();
   }
-  return frame;
 }
 
 }  // namespace semsafe::perception

@@ -51,6 +51,14 @@ class RgbdDataset {
 
   // Decodes depth (and seg) of frame i; throws DatasetError naming the file on a wrong size or type.
   RgbdFrame load_frame(int i, bool with_color = false) const;
+  // The same into out, reusing its metric depth image and the file buffer from frame to frame
+  // (fresh pages for every frame cost about as much as decoding it here). out.depth_m is
+  // overwritten in place, and so are shallow cv::Mat copies of it.
+  struct FrameBuffers {
+    std::vector<unsigned char> file;
+    cv::Mat depth_raw, bgr;
+  };
+  void load_frame(int i, RgbdFrame& out, FrameBuffers& buffers, bool with_color = false) const;
 
  private:
   std::string dir_, scene_;

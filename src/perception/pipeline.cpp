@@ -21,14 +21,15 @@ DatasetInputs default_inputs(const RgbdDataset& dataset) {
   throw DatasetError(dataset.dir() + ": no segmentation: needs a masks/ folder, or seg/ images with objects.json");
 }
 
-MapResult map_frames(int num_frames, const std::function<RgbdFrame(int)>& load, const CameraIntrinsics& intrinsics,
+MapResult map_frames(int num_frames, const FrameLoader& load, const CameraIntrinsics& intrinsics,
                      const Segmenter& segmenter, const Labeller& labeller, const PipelineOptions& options,
                      const std::string& source) {
   MapBuilder builder(options.mapper);
   int skipped = 0;
+  RgbdFrame frame;
   for (int i = 0; i < num_frames; ++i) {
     try {
-      const RgbdFrame frame = load(i);
+      load(i, frame);
       builder.add_frame(frame, intrinsics, segmenter, labeller);
     } catch (const std::exception& e) {
       if (!options.skip_bad_frames) throw;
@@ -45,8 +46,9 @@ MapResult map_frames(int num_frames, const std::function<RgbdFrame(int)>& load, 
 
 MapResult map_dataset(const RgbdDataset& dataset, const Segmenter& segmenter, const Labeller& labeller,
                       const PipelineOptions& options) {
-  return map_frames(dataset.num_frames(), [&dataset](int i) { return dataset.load_frame(i); }, dataset.intrinsics(),
-                    segmenter, labeller, options, dataset.dir());
+  RgbdDataset::FrameBuffers buffers;
+  const FrameLoader load = [&](int i, RgbdFrame& frame) { dataset.load_frame(i, frame, buffers); };
+  return map_frames(dataset.num_frames(), load, dataset.intrinsics(), segmenter, labeller, options, dataset.dir());
 }
 
 MapResult map_dataset(const RgbdDataset& dataset, const PipelineOptions& options) {

@@ -33,10 +33,12 @@ DatasetInputs default_inputs(const RgbdDataset& dataset);
 MapResult map_dataset(const RgbdDataset& dataset, const Segmenter& segmenter, const Labeller& labeller,
                       const PipelineOptions& options = {});
 
-// map_dataset's loop over any source of frames: load(i) for i = 0 .. num_frames-1 in order, a bad
-// frame (load or fusion throws) stopping the run or skipped with a warning per options; `source`
-// names the frames in errors. Throws DatasetError when every frame was skipped.
-MapResult map_frames(int num_frames, const std::function<RgbdFrame(int)>& load, const CameraIntrinsics& intrinsics,
+// map_dataset's loop over any source of frames: load(i, frame) fills frame i (the same frame object
+// each time, so its images can be reused) for i = 0 .. num_frames-1 in order; a bad frame (load or
+// fusion throws) stops the run or is skipped with a warning per options; `source` names the frames
+// in errors. Throws DatasetError when every frame was skipped.
+using FrameLoader = std::function<void(int index, RgbdFrame& frame)>;
+MapResult map_frames(int num_frames, const FrameLoader& load, const CameraIntrinsics& intrinsics,
                      const Segmenter& segmenter, const Labeller& labeller, const PipelineOptions& options,
                      const std::string& source);
 MapResult map_dataset(const RgbdDataset& dataset, const PipelineOptions& options = {});

@@ -31,19 +31,17 @@ MapResult map_scene_scan(const sim::SceneDescription& scene, const render::Rende
   const InstanceSegmenter segmenter;
   const GroundTruthLabeller labeller(objects);
 
-  auto load = [&](int i) {
+  const FrameLoader load = [&](int i, RgbdFrame& frame) {
     if ((i > 0 && !scan.next(scanned)) || scanned.index != i)
       throw std::logic_error(source + ": frame " + std::to_string(i) + " requested out of order");
-    RgbdFrame frame;
     frame.index = i;
     // As RgbdDataset::load_frame decodes depth/NNNNNN.png and seg/NNNNNN.png.
     scanned.depth_mm.convertTo(frame.depth_m, CV_32FC1, 1.0 / k.depth_scale);
-    frame.seg = scanned.seg.clone();
+    scanned.seg.copyTo(frame.seg);
     const auto poses = parse_poses(scanned.pose_line, source + " poses");
     const auto pose = poses.find(i);
     if (pose == poses.end()) throw DatasetError(source + ": no pose for frame " + std::to_string(i));
     frame.T_world_cam = pose->second;
-    return frame;
   };
   return map_frames(scan.frames(), load, k, segmenter, labeller, options, source);
 }

@@ -2,6 +2,8 @@
 // every malformed input is a one-line error naming the file, or a warning when it is harmless.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "dataset_files.h"
@@ -62,6 +64,36 @@ TEST(DatasetReader, ReadsFramesPosesAndLabels) {
   cv::minMaxLoc(diff, nullptr, &worst);
   EXPECT_LE(worst, 0.0005 + 1e-6);
   EXPECT_EQ(cv::countNonZero(f.seg != d.frames[2].seg), 0);
+}
+
+TEST(DatasetReader, LoadingIntoReusedBuffersGivesEachFrameAsLoadedAlone) {
+  SmallDataset d("reused_buffers");
+  const RgbdDataset ds = RgbdDataset::open(d.dir.str());
+  RgbdFrame reused;
+  RgbdDataset::FrameBuffers buffers;
+  for (int i : {3, 1, 2, 0}) {   // out of order: nothing may depend on the previous frame
+    ds.load_frame(i, reused, buffers);
+    const RgbdFrame alone = ds.load_frame(i);
+    EXPECT_EQ(reused.index, alone.index);
+    EXPECT_EQ(reused.T_world_cam.matrix(), alone.T_world_cam.matrix());
+    ASSERT_EQ(reused.depth_m.type(), CV_32FC1);
+    EXPECT_EQ(cv::countNonZero(reused.depth_m != alone.depth_m), 0) << "frame " << i;
+    EXPECT_EQ(cv::countNonZero(reused.seg != alone.seg), 0) << "frame " << i;
+  }
+}
+
+TEST(DatasetReader, ReusedBuffersStillReportABadImageNamingTheFile) {
+  SmallDataset d("reused_bad");
+  cv::imwrite((d.dir.path / "depth" / "000001.png").string(), cv::Mat::zeros(60, 80, CV_16UC1));
+  std::ofstream((d.dir.path / "seg" / "000002.png").string(), std::ios::trunc) << "not a png";
+  const RgbdDataset ds = RgbdDataset::open(d.dir.str());
+  RgbdFrame frame;
+  RgbdDataset::FrameBuffers buffers;
+  ds.load_frame(0, frame, buffers);
+  const std::string size = error_of([&] { ds.load_frame(1, frame, buffers); });
+  EXPECT_TRUE(contains(size, "000001.png") && contains(size, "80x60")) << size;
+  const std::string garbage = error_of([&] { ds.load_frame(2, frame, buffers); });
+  EXPECT_TRUE(contains(garbage, "seg") && contains(garbage, "000002.png") && contains(garbage, "cannot decode")) << garbage;
 }
 
 TEST(DatasetReader, MissingFrameFileIsAnErrorNamingTheFile) {
