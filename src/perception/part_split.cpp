@@ -57,33 +57,32 @@ Plane refit_plane(const PointList& pts, const Plane& plane, double threshold) {
   return out;
 }
 
-// Principal-axes box volume of a sequence of points, given as a function that calls its argument
-// on each point in order (the same sums in the same order as moments_of and principal_box_volume
-// over the materialised sequence, so a split can be judged before its parts are copied).
-template <class ForEach>
-double principal_box_volume_of(ForEach for_each) {
-  bool first = true;
+// The shifted sums of moments_of, accumulated point by point (the first point added is the
+// reference), so that several parts' moments come out of one pass over the cloud with the same sums
+// in the same order as moments_of over each materialised part.
+struct ScatterSums {
   Eigen::Vector3d ref = Eigen::Vector3d::Zero(), sum = Eigen::Vector3d::Zero();
   double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   size_t n = 0;
-  for_each([&](const Eigen::Vector3d& p) {
-    if (first) ref = p, first = false;
+  void add(const Eigen::Vector3d& p) {
+    if (n == 0) ref = p;
     const Eigen::Vector3d d = p - ref;
     sum += d;
     xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z();
     yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
     ++n;
-  });
-  if (n < 2) return 0.0;
-  const Eigen::Vector3d c = sum / static_cast<double>(n);
-  Eigen::Matrix3d scatter;
-  scatter << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-  scatter -= static_cast<double>(n) * c * c.transpose();
-  const Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
-  AxisBounds box(R);
-  for_each([&box](const Eigen::Vector3d& p) { box.add(p); });
-  return (box.hi() - box.lo()).prod();
-}
+  }
+  // The eigenvectors of the scatter, as principal_box_volume takes them.
+  Eigen::Matrix3d axes() const {
+    const Eigen::Vector3d c = sum / static_cast<double>(n);
+    Eigen::Matrix3d scatter;
+    scatter << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    scatter -= static_cast<double>(n) * c * c.transpose();
+    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
+  }
+};
+
+double box_volume(const AxisBounds& box, size_t n) { return n < 2 ? 0.0 : (box.hi() - box.lo()).prod(); }
 
 // `owned`, when not null, is `pts` itself and may be reordered and moved from: the slab part is
 // then compacted in place (no fresh copy of a 73k-point table top; new pages are costly here).
@@ -115,13 +114,16 @@ bool try_split(const PointList& pts, PointList* owned, const PartSplitOptions& o
     for (const auto& p : pts)
       if (in_slab_part(p)) f(p);
   };
+  // One pass for the moments of the whole cloud and of the slab, and the slab's box.
+  ScatterSums whole_sums, slab_sums;
+  AxisBounds slab_box(Eigen::Matrix3d::Identity());
+  for (const auto& p : pts) {
+    whole_sums.add(p);
+    if (in_slab_part(p)) slab_sums.add(p), slab_box.add(p);
+  }
   // Crumbs stay enclosed, with the part whose bounding box is nearest to them.
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;
-  {
-    AxisBounds box(Eigen::Matrix3d::Identity());
-    for_each_in_slab([&box](const Eigen::Vector3d& p) { box.add(p); });
-    boxes.emplace_back(box.lo(), box.hi());
-  }
+  boxes.emplace_back(slab_box.lo(), slab_box.hi());
   for (const auto& part : others) {
     AxisBounds box(Eigen::Matrix3d::Identity());
     for (const auto& p : part) box.add(p);
@@ -146,13 +148,20 @@ bool try_split(const PointList& pts, PointList* owned, const PartSplitOptions& o
       others[best - 1].insert(others[best - 1].end(), crumb.begin(), crumb.end());
     }
   }
-  auto for_each_of_slab_part = [&](auto&& f) {
-    for_each_in_slab(f);
-    for (const PointList* crumb : slab_crumbs)
-      for (const auto& p : *crumb) f(p);
-  };
-  const double whole = principal_box_volume(pts);
-  double sum = principal_box_volume_of(for_each_of_slab_part);
+  // The slab part is the slab's points, then its crumbs: principal_box_volume of that sequence.
+  for (const PointList* crumb : slab_crumbs)
+    for (const auto& p : *crumb) slab_sums.add(p);
+  // One pass for both principal-axes boxes.
+  AxisBounds whole_box(whole_sums.n < 2 ? Eigen::Matrix3d::Identity() : whole_sums.axes());
+  AxisBounds slab_part_box(slab_sums.n < 2 ? Eigen::Matrix3d::Identity() : slab_sums.axes());
+  for (const auto& p : pts) {
+    whole_box.add(p);
+    if (in_slab_part(p)) slab_part_box.add(p);
+  }
+  for (const PointList* crumb : slab_crumbs)
+    for (const auto& p : *crumb) slab_part_box.add(p);
+  const double whole = box_volume(whole_box, whole_sums.n);
+  double sum = box_volume(slab_part_box, slab_sums.n);
   for (const auto& part : others) sum += principal_box_volume(part);
   if (!(whole > 0.0) || sum > o.max_volume_ratio * whole) return false;
   PointList slab;

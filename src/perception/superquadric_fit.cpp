@@ -246,33 +246,49 @@ namespace {
 std::vector<Eigen::Vector3d> points_not_surely_inside(const Superquadric& sq, const std::vector<Eigen::Vector3d>& points) {
   constexpr size_t kMinPoints = 1000;   // below this the exact test of every point is cheaper
   if (points.size() < kMinPoints || sq.eps1 > 1.0 || sq.eps2 > 1.0) return points;
-  // Local coordinates are recomputed in each pass rather than stored: cheaper than fresh pages.
+  // Local coordinates in plain scalars (Eigen's small products stalled on store forwarding here),
+  // recomputed in the second pass rather than stored; each point's cell is kept (2 bytes a point).
+  // Which cell a point falls in does not change the result, only how many exact tests are skipped:
+  // every cell's box is the box of the points binned into it.
   const Eigen::Matrix3d Rt = sq.rotation.transpose();
-  auto local = [&](size_t i) -> Eigen::Vector3f { return (Rt * (points[i] - sq.center)).cast<float>(); };
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3f q = local(i);
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
+  const double r00 = Rt(0, 0), r01 = Rt(0, 1), r02 = Rt(0, 2), r10 = Rt(1, 0), r11 = Rt(1, 1), r12 = Rt(1, 2),
+               r20 = Rt(2, 0), r21 = Rt(2, 1), r22 = Rt(2, 2);
+  const double cx = sq.center.x(), cy = sq.center.y(), cz = sq.center.z();
+  auto local = [&](const Eigen::Vector3d& p) {
+    const double dx = p.x() - cx, dy = p.y() - cy, dz = p.z() - cz;
+    return Eigen::Vector3f(static_cast<float>(r00 * dx + r01 * dy + r02 * dz), static_cast<float>(r10 * dx + r11 * dy + r12 * dz),
+                           static_cast<float>(r20 * dx + r21 * dy + r22 * dz));
+  };
+  float lo0 = 1e30f, lo1 = 1e30f, lo2 = 1e30f, hi0 = -1e30f, hi1 = -1e30f, hi2 = -1e30f;
+  for (const auto& p : points) {
+    const Eigen::Vector3f q = local(p);
+    lo0 = std::min(lo0, q.x()), lo1 = std::min(lo1, q.y()), lo2 = std::min(lo2, q.z());
+    hi0 = std::max(hi0, q.x()), hi1 = std::max(hi1, q.y()), hi2 = std::max(hi2, q.z());
   }
+  const Eigen::Vector3f lo(lo0, lo1, lo2), hi(hi0, hi1, hi2);
   // About 64 points per cell (each cell costs 8 exact tests), at most 32 cells along an axis.
   const Eigen::Vector3f extent = (hi - lo).cwiseMax(1e-6f);
   const float cell = std::max(std::cbrt(extent.prod() * 64.0f / static_cast<float>(points.size())), extent.maxCoeff() / 32.0f);
+  const float inv_cell = 1.0f / cell;
   Eigen::Vector3i dims;
-  for (int a = 0; a < 3; ++a) dims(a) = std::max(1, static_cast<int>(std::ceil(extent(a) / cell)));
+  for (int a = 0; a < 3; ++a) dims(a) = std::clamp(static_cast<int>(std::ceil(extent(a) / cell)), 1, 32);
   struct Box {
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
     bool inside = false;
   };
-  std::vector<Box> boxes(static_cast<size_t>(dims.prod()));
+  std::vector<Box> boxes(static_cast<size_t>(dims.prod()));   // <= 32^3 cells: a 16-bit index
   auto cell_of = [&](const Eigen::Vector3f& q) {
-    int idx = 0;
-    for (int a = 2; a >= 0; --a) idx = idx * dims(a) + std::clamp(static_cast<int>((q(a) - lo(a)) / cell), 0, dims(a) - 1);
-    return static_cast<size_t>(idx);
+    const int i = std::clamp(static_cast<int>((q.x() - lo0) * inv_cell), 0, dims(0) - 1);
+    const int j = std::clamp(static_cast<int>((q.y() - lo1) * inv_cell), 0, dims(1) - 1);
+    const int k = std::clamp(static_cast<int>((q.z() - lo2) * inv_cell), 0, dims(2) - 1);
+    return static_cast<std::uint16_t>((k * dims(1) + j) * dims(0) + i);
   };
+  std::vector<std::uint16_t> cell_index(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3f q = local(i);
-    Box& b = boxes[cell_of(q)];
+    const Eigen::Vector3f q = local(points[i]);
+    const std::uint16_t c = cell_of(q);
+    cell_index[i] = c;
+    Box& b = boxes[c];
     b.lo = b.lo.cwiseMin(q);
     b.hi = b.hi.cwiseMax(q);
   }
@@ -291,7 +307,7 @@ std::vector<Eigen::Vector3d> points_not_surely_inside(const Superquadric& sq, co
   }
   std::vector<Eigen::Vector3d> out;
   for (size_t i = 0; i < points.size(); ++i)
-    if (!boxes[cell_of(local(i))].inside) out.push_back(points[i]);
+    if (!boxes[cell_index[i]].inside) out.push_back(points[i]);
   return out;
 }
 

@@ -85,6 +85,27 @@ std::vector<double> SurfaceResiduals::gradient_weights(double const* const* para
   return out;
 }
 
+void SurfaceResiduals::compute_terms(const Eigen::Matrix3d& R, const Eigen::Vector3d& c, const Eigen::Vector3d& a,
+                                     double e1, double e2) const {
+  constexpr double kTiny = 1e-12;
+  terms_.resize(q_.size());
+  for (size_t i = 0; i < q_.size(); ++i) {
+    PointTerms& pt = terms_[i];
+    pt.t = R.transpose() * (q_[i] - c);
+    for (int k = 0; k < 3; ++k) pt.s(k) = pt.t(k) * pt.t(k) / (a(k) * a(k)) + kTiny;
+    // exp/log instead of pow: the logs are needed for the exponent derivatives anyway.
+    pt.L0 = std::log(pt.s(0)), pt.L1 = std::log(pt.s(1)), pt.L2 = std::log(pt.s(2));
+    pt.P1 = std::exp(pt.L0 / e2), pt.P2 = std::exp(pt.L1 / e2);
+    pt.A = pt.P1 + pt.P2;
+    pt.lnA = std::log(pt.A);
+    pt.B = std::exp(pt.lnA * e2 / e1);
+    pt.C = std::exp(pt.L2 / e1);
+    pt.g = pt.B + pt.C;
+    pt.lng = std::log(pt.g);
+    pt.F = std::exp(pt.lng * e1 / 2.0);
+  }
+}
+
 bool SurfaceResiduals::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const FitBounds& bd = bounds_;
   const Eigen::Map<const Eigen::Vector3d> w(parameters[1]);
@@ -103,26 +124,23 @@ bool SurfaceResiduals::Evaluate(double const* const* parameters, double* residua
   constexpr double kTiny = 1e-12;
   const bool want_jac = jacobians != nullptr;
 
+  double params[11];
+  std::copy(parameters[0], parameters[0] + 3, params);
+  std::copy(parameters[1], parameters[1] + 3, params + 3);
+  std::copy(parameters[2], parameters[2] + 3, params + 6);
+  std::copy(parameters[3], parameters[3] + 2, params + 9);
+  if (!terms_valid_ || !std::equal(params, params + 11, terms_params_)) {
+    compute_terms(R, c, a, e1, e2);
+    std::copy(params, params + 11, terms_params_);
+    terms_valid_ = true;
+  }
+
   for (size_t i = 0; i < q_.size(); ++i) {
-    const Eigen::Vector3d t = R.transpose() * (q_[i] - c);
-    Eigen::Vector3d s;
-    for (int k = 0; k < 3; ++k) s(k) = t(k) * t(k) / (a(k) * a(k)) + kTiny;
-    // exp/log instead of pow: the logs are needed for the exponent derivatives anyway.
-    const double L0 = std::log(s(0)), L1 = std::log(s(1)), L2 = std::log(s(2));
-    const double P1 = std::exp(L0 / e2), P2 = std::exp(L1 / e2);
-    const double A = P1 + P2;
-    const double lnA = std::log(A);
-    const double B = std::exp(lnA * e2 / e1);
-    const double C = std::exp(L2 / e1);
-    const double g = B + C;
-    const double lng = std::log(g);
-    const double F = std::exp(lng * e1 / 2.0);
-    const double dF_dg = 0.5 * e1 * F / g;
-    const double dB_dA = (e2 / e1) * B / A;
-    Eigen::Vector3d dg_ds;
-    dg_ds(0) = dB_dA * P1 / (e2 * s(0));
-    dg_ds(1) = dB_dA * P2 / (e2 * s(1));
-    dg_ds(2) = C / (e1 * s(2));
+    const PointTerms& pt = terms_[i];
+    const Eigen::Vector3d& t = pt.t;
+    const Eigen::Vector3d& s = pt.s;
+    const double L0 = pt.L0, L1 = pt.L1, L2 = pt.L2, P1 = pt.P1, P2 = pt.P2, A = pt.A, lnA = pt.lnA, B = pt.B,
+                 C = pt.C, g = pt.g, lng = pt.lng, F = pt.F;
     // r = (F - 1) / |grad F| (first-order Euclidean distance), with |grad F| frozen in weight_[i].
     const double wgt = weights_.empty() ? 1.0 : weights_[i];
     const double r = wgt * (F - 1.0);
@@ -138,6 +156,12 @@ bool SurfaceResiduals::Evaluate(double const* const* parameters, double* residua
     residuals[i] = rr;
     if (!want_jac) continue;
 
+    const double dF_dg = 0.5 * e1 * F / g;
+    const double dB_dA = (e2 / e1) * B / A;
+    Eigen::Vector3d dg_ds;
+    dg_ds(0) = dB_dA * P1 / (e2 * s(0));
+    dg_ds(1) = dB_dA * P2 / (e2 * s(1));
+    dg_ds(2) = C / (e1 * s(2));
     const double dr_dF = wgt;
     Eigen::Vector3d dr_dt, dr_da;
     for (int k = 0; k < 3; ++k) {

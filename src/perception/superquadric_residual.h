@@ -41,10 +41,23 @@ class SurfaceResiduals : public ceres::CostFunction {
   void set_weights(std::vector<double> weights) { weights_ = std::move(weights); }
 
  private:
+  // Per point, the powers of one evaluation: Ceres evaluates the cost at a candidate and, when the
+  // step is taken, the Jacobian at the same parameters; the second evaluation reuses them (the same
+  // numbers, half the exp/log calls).
+  struct PointTerms {
+    Eigen::Vector3d t, s;
+    double L0, L1, L2, P1, P2, A, lnA, B, C, g, lng, F;
+  };
+  void compute_terms(const Eigen::Matrix3d& R, const Eigen::Vector3d& c, const Eigen::Vector3d& a, double e1,
+                     double e2) const;
+
   std::vector<Eigen::Vector3d> q_;
   double huber_;
   FitBounds bounds_;
   std::vector<double> weights_;
+  mutable std::vector<PointTerms> terms_;
+  mutable double terms_params_[11] = {};   // gamma, w, alpha, theta of terms_
+  mutable bool terms_valid_ = false;
 };
 
 }  // namespace semsafe::perception::detail
