@@ -15,6 +15,7 @@
 #include "perception/map_io.h"
 #include "perception/part_split.h"
 #include "perception/pipeline.h"
+#include "perception/scene_scan.h"
 #include "perception/superquadric_fit.h"
 #include "render/dataset.h"
 #include "robot/backend_config.h"
@@ -156,14 +157,11 @@ std::string prepare_case_map(const sim::SceneDescription& scene, const PipelineS
   if (fs::exists(map_dir + "/map.json")) return map_dir;
   const render::RenderSettings rs =
       render::scan_settings(p.width, p.height, p.frames, scene.seed, p.noise, p.pose_noise_m, p.pose_noise_deg);
-  const std::string dataset_dir = map_dir + ".dataset";
-  render::render_dataset(scene, rs, dataset_dir);
-  const auto dataset = perception::RgbdDataset::open(dataset_dir);
-  const auto inputs = perception::default_inputs(dataset);
-  const auto map = perception::map_dataset(dataset, *inputs.segmenter, *inputs.labeller);
-  perception::save_map(map, map_dir, {{"dataset", dataset_dir}, {"segmentation", inputs.description},
+  // Rendered and fused in memory: the same map as a dataset folder read back, without the images.
+  const auto map = perception::map_scene_scan(scene, rs);
+  perception::save_map(map, map_dir, {{"dataset", "(scanned in memory)"},
+                                      {"segmentation", perception::kSceneScanSegmentation},
                                       {"pipeline", to_json(p)}});
-  fs::remove_all(dataset_dir);   // the map is what the episodes need; the images are large
   return map_dir;
 }
 

@@ -64,7 +64,7 @@ TEST_F(ScannedBooks, EveryMappedObjectHasPartsWithEnoughPointsToFit) {
   }
 }
 
-TEST_F(ScannedBooks, TheScanIsMappedOnceAndTheImagesAreNotKept) {
+TEST_F(ScannedBooks, TheScanIsMappedOnceAndNoImagesAreLeft) {
   const std::string map_dir = case_map_dir(tmp->path(), "books", 1, small_scan());
   ASSERT_TRUE(std::filesystem::exists(map_dir + "/map.json"));
   EXPECT_FALSE(std::filesystem::exists(map_dir + ".dataset"));
