@@ -78,6 +78,21 @@ double ConvexPolygon::signed_distance(const Eigen::Vector2d& p) const {
   return inside ? -min_edge : min_edge;
 }
 
+bool ConvexPolygon::contains_deeper_than(const Eigen::Vector2d& p, double depth) const {
+  const std::size_t n = vertices.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0; i < n; ++i)   // right of a counter-clockwise edge: outside
+    if (cross(vertices[i], vertices[(i + 1) % n], p) < 0) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = vertices[i];
+    const Eigen::Vector2d e = vertices[(i + 1) % n] - a;
+    const double len2 = e.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+    if (!((p - (a + t * e)).norm() > depth)) return false;
+  }
+  return true;
+}
+
 TruePart make_true_part(const sim::Primitive& p, double spacing_m) {
   TruePart t;
   t.primitive = p;
@@ -128,17 +143,18 @@ bool TrueRegion::part_contains(const TruePart& p, const Eigen::Vector3d& x, doub
     return true;
   };
   auto in_foot = [&](int axis) {
-    return in_box(axis, 0.0) && p.footprint[axis].signed_distance(drop_axis(x, axis)) < -tol;
+    return in_box(axis, 0.0) && p.footprint[axis].contains_deeper_than(drop_axis(x, axis), tol);
   };
   auto near_foot = [&](double r) {
     return in_box(2, r) && p.footprint[2].signed_distance(drop_axis(x, 2)) < r - tol;
   };
   switch (relation_) {
-    case SpatialRelation::kAbove: return in_foot(2) && within(x.z(), p.lo.z(), inf, tol);
-    case SpatialRelation::kBelow: return in_foot(2) && within(x.z(), -inf, p.hi.z(), tol);
-    case SpatialRelation::kUnder: return in_foot(2) && within(x.z(), support_top_z_, p.hi.z(), tol);
+    // The height test first: it is cheaper than the footprint's.
+    case SpatialRelation::kAbove: return within(x.z(), p.lo.z(), inf, tol) && in_foot(2);
+    case SpatialRelation::kBelow: return within(x.z(), -inf, p.hi.z(), tol) && in_foot(2);
+    case SpatialRelation::kUnder: return within(x.z(), support_top_z_, p.hi.z(), tol) && in_foot(2);
     case SpatialRelation::kOnTopOf:
-      return in_foot(2) && within(x.z(), p.hi.z(), p.hi.z() + settings_.on_top_of_height_m, tol);
+      return within(x.z(), p.hi.z(), p.hi.z() + settings_.on_top_of_height_m, tol) && in_foot(2);
     case SpatialRelation::kAround:
       return near_foot(settings_.around_radius_m) && within(x.z(), p.lo.z(), p.hi.z() + settings_.around_radius_m, tol);
     case SpatialRelation::kNextTo:

@@ -53,6 +53,8 @@ struct ViolationSettings {
 struct ConvexPolygon {
   std::vector<Eigen::Vector2d> vertices;
   double signed_distance(const Eigen::Vector2d& p) const;
+  // signed_distance(p) < -depth (depth >= 0), with early exits: most points are outside.
+  bool contains_deeper_than(const Eigen::Vector2d& p, double depth) const;
 };
 ConvexPolygon convex_hull(std::vector<Eigen::Vector2d> points);
 

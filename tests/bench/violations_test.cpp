@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <limits>
+#include <random>
 
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/violations.h"
@@ -41,6 +41,19 @@ TEST(ConvexPolygon, SignedDistanceIsNegativeInsideAndEuclideanOutside) {
   EXPECT_NEAR(hull.signed_distance({0.5, 0.5}), -0.5, 1e-12);
   EXPECT_NEAR(hull.signed_distance({2.0, 0.5}), 1.0, 1e-12);
   EXPECT_NEAR(hull.signed_distance({2.0, 2.0}), std::sqrt(2.0), 1e-12);
+}
+
+TEST(ConvexPolygon, ContainsDeeperThanAgreesWithTheSignedDistance) {
+  std::vector<Eigen::Vector2d> circle;
+  for (int k = 0; k < 90; ++k) circle.emplace_back(0.3 * std::cos(k * 0.0698), 0.2 * std::sin(k * 0.0698));
+  const auto hull = convex_hull(circle);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector2d p(u(rng), u(rng));
+    for (double depth : {0.0, 0.001, 0.05})
+      ASSERT_EQ(hull.contains_deeper_than(p, depth), hull.signed_distance(p) < -depth) << p.transpose() << " " << depth;
+  }
 }
 
 TEST(TrueRegionAbove, IsTheColumnOverTheFootprintUpToAnyHeight) {
