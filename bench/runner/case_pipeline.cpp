@@ -155,8 +155,9 @@ std::string prepare_case_map(const sim::SceneDescription& scene, const PipelineS
                              const std::string& cases_dir) {
   const std::string map_dir = case_map_dir(cases_dir, scene.name, scene.seed, p);
   if (fs::exists(map_dir + "/map.json")) return map_dir;
-  const render::RenderSettings rs =
+  render::RenderSettings rs =
       render::scan_settings(p.width, p.height, p.frames, scene.seed, p.noise, p.pose_noise_m, p.pose_noise_deg);
+  rs.shadows = false;   // the map uses depth and segmentation only
   // Rendered and fused in memory: the same map as a dataset folder read back, without the images.
   const auto map = perception::map_scene_scan(scene, rs);
   perception::save_map(map, map_dir, {{"dataset", "(scanned in memory)"},

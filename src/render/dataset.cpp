@@ -81,6 +81,7 @@ SceneScan::SceneScan(const sim::SceneDescription& scene, const RenderSettings& s
   mj_resetDataKeyframe(m, st.data.get(), key);
   mj_forward(m, st.data.get());
   st.renderer = std::make_unique<Renderer>(*st.sim, s.width, s.height);
+  st.renderer->set_shadows(s.shadows);
   st.orbit = s.orbit.value_or(scene.scan);
   st.views = orbit_trajectory(st.orbit, s.frames);
 }

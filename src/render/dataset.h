@@ -26,6 +26,7 @@ struct RenderSettings {
   double pose_noise_deg = 0.0;             //   visual-inertial SLAM (the images use the true pose)
   std::uint64_t seed = 0;                  // noise seed (the scene's own seed sets its layout)
   std::optional<OrbitSettings> orbit;      // default: the scene's own scan orbit
+  bool shadows = true;                     // in the colour images (see Renderer::set_shadows)
 };
 
 // The settings of a scan at size width x height: depth noise and the given camera-pose noise when

@@ -55,7 +55,7 @@ void Renderer::draw(const mjData* data, mjvCamera& cam, bool segmentation) {
   mjv_updateScene(sim_.model(), const_cast<mjData*>(data), &option_, nullptr, &cam, mjCAT_ALL, &scene_);
   scene_.flags[mjRND_SEGMENT] = segmentation;
   scene_.flags[mjRND_IDCOLOR] = segmentation;
-  scene_.flags[mjRND_SHADOW] = !segmentation;
+  scene_.flags[mjRND_SHADOW] = shadows_ && !segmentation;
   scene_.flags[mjRND_SKYBOX] = 0;
   mjr_render(mjrRect{0, 0, width_, height_}, &scene_, &context_);
 }

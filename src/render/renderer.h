@@ -33,6 +33,9 @@ class Renderer {
   // Reuses out's buffers when sizes match.
   void render(const mjData* data, const CameraView& view, RgbdFrame& out);
   const Intrinsics& intrinsics() const { return intrinsics_; }
+  // Shadows (on by default) change the colour image only: depth and segmentation come out the
+  // same without them, so a scan that is only mapped can skip the shadow pass.
+  void set_shadows(bool on) { shadows_ = on; }
 
  private:
   void draw(const mjData* data, mjvCamera& cam, bool segmentation);
@@ -46,6 +49,7 @@ class Renderer {
   Intrinsics intrinsics_;
   std::vector<unsigned char> rgb_;
   std::vector<float> depth_;
+  bool shadows_ = true;
 };
 
 }  // namespace semsafe::render

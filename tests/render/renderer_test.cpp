@@ -127,6 +127,17 @@ TEST_F(RenderedScene, CameraPosesAreRigidAndLookAtTheTable) {
   }
 }
 
+TEST_F(RenderedScene, ShadowsChangeTheColourOnlyNotDepthOrSegmentation) {
+  Renderer plain(*model, 320, 240);
+  plain.set_shadows(false);
+  RgbdFrame f;
+  plain.render(data, orbit_trajectory(scene->scan, 3)[0], f);
+  const RgbdFrame& shadowed = frames[0];
+  EXPECT_EQ(cv::norm(f.depth_m, shadowed.depth_m, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(f.seg, shadowed.seg, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(f.color, shadowed.color, cv::NORM_L1), 0.0);   // the switch does something
+}
+
 TEST(DepthNoise, IsDeterministicForASeedAndDifferentAcrossSeeds) {
   cv::Mat base(60, 80, CV_32FC1, cv::Scalar(1.0f));
   base(cv::Rect(20, 20, 20, 20)) = 0.6f;
