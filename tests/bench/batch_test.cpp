@@ -151,6 +151,22 @@ TEST(Shards, TwoMergedShardsEqualTheUnshardedRun) {
   EXPECT_TRUE(missing.empty());
 }
 
+TEST(CaseFailures, ACaseWhoseInputsFailFailsEachOfItsEpisodesAndTheOthersStillRun) {
+  const test::TempDir out;
+  const auto spec = parse_batch_spec(nlohmann::json::parse(R"({"benchmark":"failing",
+      "cases":[{"scene":"books","held":"cup of water","label":"no_map",
+                "pipeline":{"envelopes":"map","map_dir":"/nonexistent/semsafe_map"}},
+               {"scene":"books","held":"dry sponge"}],
+      "seeds":[1],"filters":["none","geometric","semantic"],"episode":{"steps":20}})"), "failing");
+  const auto result = run_batch(expand(spec), out.path(), quiet(2));
+  EXPECT_EQ(result.ran, 3);
+  ASSERT_EQ(result.failures.size(), 3u);   // the failure is made once and given to every episode
+  for (const auto& f : result.failures) {
+    EXPECT_NE(f.find("no_map"), std::string::npos) << f;
+    EXPECT_NE(f.find("/nonexistent/semsafe_map"), std::string::npos) << f;
+  }
+}
+
 TEST(Shards, MalformedShardsAreRejected) {
   EXPECT_THROW(parse_shard("2/2"), robot::ConfigError);
   EXPECT_THROW(parse_shard("1"), robot::ConfigError);
