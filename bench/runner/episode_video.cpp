@@ -16,7 +16,6 @@
 #include "bench/runner/episode.h"
 #include "bench/runner/episode_video_draw.h"
 #include "bench/runner/episode_video_log.h"
-#include "bench/runner/ground_truth_objects.h"   // envelope_workspace
 #include "core/io.h"
 #include "render/renderer.h"
 #include "robot/backend_config.h"
@@ -154,12 +153,14 @@ VideoSummary write_episode_video(const std::string& dir, const std::string& mp4_
   const auto scene = sim::load_scene(id.scene, id.seed);
   const auto held = sim::load_held_object(id.held);
   const auto model = sim::SimModel::build(scene, held);
-  const auto context = context::load_context(dir + "/context.json");
-  const std::string cases_dir = o.cases_dir.empty() ? dir + "/case" : o.cases_dir;
-  require_existing_map(id, scene, cases_dir);
-  const auto fitter = make_case_fitter(id.pipeline);
-  const auto env = envelopes::build_envelopes(case_objects(scene, id.pipeline, cases_dir, id.surface_spacing_m, nullptr),
-                                              context, envelope_workspace(scene), *fitter);
+  CaseSource source;   // the episode's own context, and its map
+  source.held = id.held;
+  source.pipeline = id.pipeline;
+  source.cases_dir = o.cases_dir.empty() ? dir + "/case" : o.cases_dir;
+  source.surface_spacing_m = id.surface_spacing_m;
+  source.context_path = dir + "/context.json";
+  require_existing_map(id, scene, source.cases_dir);
+  const auto env = prepare_case_inputs(scene, source).envelopes;
   std::vector<std::string> groups;
   std::vector<geometry::SuperquadricUnion> members;
   for (const auto& e : env.semantic) {
