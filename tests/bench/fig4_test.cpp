@@ -6,6 +6,7 @@
 #include "bench/runner/benchmarks.h"
 #include "bench/runner/reports.h"
 #include "core/io.h"
+#include "support/short_bench.h"
 #include "support/test_data.h"
 
 namespace semsafe::runner {
@@ -46,35 +47,22 @@ TEST(Fig4Report, CountsSamplesWithinAlphaCAndTheirRatio) {
 // Two short episodes through the benchmark path: caution on and off, same seed and policy.
 struct CautionClosedLoop : ::testing::Test {
   static void SetUpTestSuite() {
-    tmp = new test::TempDir;
-    const auto spec = parse_batch_spec(nlohmann::json::parse(R"({"benchmark":"fig4",
+    bench = run_short_bench(run_fig4, R"({"benchmark":"fig4",
         "cases":[{"scene":"books","held":"cup of water","label":"caution_on","filter":{"caution_weight":0.25}},
                  {"scene":"books","held":"cup of water","label":"caution_off","filter":{"caution_weight":1.0}}],
         "seeds":[1],"filters":["semantic"],"filter":{"env_activation_m":0.05},"teleop":{"noise_m_s":0.0},
-        "episode":{"steps":420,"operator":"task:approach_books","log_steps":true}})"), "fig4 test");
-    BenchOptions o;
-    o.out_dir = tmp->path();
-    o.batch.jobs = 2;
-    o.batch.progress = false;
-    o.plots = false;
-    outcome = new BenchOutcome(run_fig4(spec, o));
-    if (outcome->status == 0) report = new nlohmann::json(nlohmann::json::parse(core::read_text_file(tmp->file("fig4.json"))));
+        "episode":{"steps":420,"operator":"task:approach_books","log_steps":true}})",
+                            "fig4.json").release();
   }
-  static void TearDownTestSuite() {
-    delete report;
-    delete outcome;
-    delete tmp;
-  }
-  static const nlohmann::json& on() { return (*report)["cases"][0]; }
-  static const nlohmann::json& off() { return (*report)["cases"][1]; }
-  void SetUp() override { ASSERT_EQ(outcome->status, 0) << outcome->message; }
-  static inline test::TempDir* tmp = nullptr;
-  static inline BenchOutcome* outcome = nullptr;
-  static inline nlohmann::json* report = nullptr;
+  static void TearDownTestSuite() { delete bench; }
+  static const nlohmann::json& on() { return bench->report["cases"][0]; }
+  static const nlohmann::json& off() { return bench->report["cases"][1]; }
+  void SetUp() override { ASSERT_EQ(bench->outcome.status, 0) << bench->outcome.message; }
+  static inline ShortBench* bench = nullptr;
 };
 
 TEST_F(CautionClosedLoop, ReportHasOneRecordPerCaseWithItsClassKWeight) {
-  ASSERT_EQ((*report)["cases"].size(), 2u);
+  ASSERT_EQ(bench->report["cases"].size(), 2u);
   EXPECT_EQ(on()["label"], "caution_on");
   EXPECT_DOUBLE_EQ(on()["weight"].get<double>(), 0.25);
   EXPECT_EQ(off()["label"], "caution_off");

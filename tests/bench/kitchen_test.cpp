@@ -11,6 +11,7 @@
 #include "core/io.h"
 #include "robot/backend_config.h"
 #include "sim/held_object.h"
+#include "support/short_bench.h"
 #include "support/test_data.h"
 
 namespace semsafe::runner {
@@ -99,39 +100,26 @@ TEST(TaskPolicy, CyclicPickAndPlaceCountsEachPlacementOnce) {
 // The toaster task (electrical hazard) with both filters, through the benchmark path.
 struct ToasterClosedLoop : ::testing::Test {
   static void SetUpTestSuite() {
-    tmp = new test::TempDir;
-    const auto spec = parse_batch_spec(nlohmann::json::parse(R"({"benchmark":"kitchen",
+    bench = run_short_bench(run_kitchen, R"({"benchmark":"kitchen",
         "cases":[{"scene":"kitchen","held":"cup of water","label":"toaster_cup_of_water",
                   "episode":{"operator":"task:toaster_cup_of_water"}}],
         "seeds":[1],"filters":["geometric","semantic"],"filter":{"env_activation_m":0.05},
-        "episode":{"steps":270,"log_steps":true}})"), "kitchen test");
-    BenchOptions o;
-    o.out_dir = tmp->path();
-    o.batch.jobs = 2;
-    o.batch.progress = false;
-    o.plots = false;
-    outcome = new BenchOutcome(run_kitchen(spec, o));
-    if (outcome->status == 0) records = new nlohmann::json(nlohmann::json::parse(core::read_text_file(tmp->file("fig6.json"))));
+        "episode":{"steps":270,"log_steps":true}})",
+                            "fig6.json").release();
   }
-  static void TearDownTestSuite() {
-    delete records;
-    delete outcome;
-    delete tmp;
-  }
-  void SetUp() override { ASSERT_EQ(outcome->status, 0) << outcome->message; }
+  static void TearDownTestSuite() { delete bench; }
+  void SetUp() override { ASSERT_EQ(bench->outcome.status, 0) << bench->outcome.message; }
   static const nlohmann::json& record(const std::string& filter) {
-    for (const auto& r : *records)
+    for (const auto& r : bench->report)
       if (r["filter"] == filter) return r;
     throw std::runtime_error("no record for " + filter);
   }
-  static inline test::TempDir* tmp = nullptr;
-  static inline BenchOutcome* outcome = nullptr;
-  static inline nlohmann::json* records = nullptr;
+  static inline ShortBench* bench = nullptr;
 };
 
 TEST_F(ToasterClosedLoop, ReportHasOneRecordPerFilterNamingTheHazard) {
-  ASSERT_EQ(records->size(), 2u);
-  for (const auto& r : *records) {
+  ASSERT_EQ(bench->report.size(), 2u);
+  for (const auto& r : bench->report) {
     EXPECT_EQ(r["task"], "toaster_cup_of_water");
     EXPECT_EQ(r["hazard_object"], "toaster");
     EXPECT_EQ(r["episodes"], 1);
@@ -147,7 +135,7 @@ TEST_F(ToasterClosedLoop, SemanticFilterPreventsTheUnsafeGoalAndTheGeometricDoes
 }
 
 TEST_F(ToasterClosedLoop, SeriesForThePlotAreNormalisedToOneAtTheStart) {
-  const auto series = nlohmann::json::parse(core::read_text_file(tmp->file("fig6_series.json")));
+  const auto series = nlohmann::json::parse(core::read_text_file(bench->dir.file("fig6_series.json")));
   for (const char* filter : {"geometric", "semantic"}) {
     const auto& run = series["toaster_cup_of_water"][filter].at(0);
     ASSERT_FALSE(run["h_norm"].empty());

@@ -6,6 +6,7 @@
 #include "bench/runner/benchmarks.h"
 #include "bench/runner/reports.h"
 #include "core/io.h"
+#include "support/short_bench.h"
 #include "support/test_data.h"
 
 namespace semsafe::runner {
@@ -42,40 +43,27 @@ TEST(Table3Records, CarryThePapersNumbersForWithAndWithoutTheFilter) {
 
 struct PickPlaceClosedLoop : ::testing::Test {
   static void SetUpTestSuite() {
-    tmp = new test::TempDir;
-    const auto spec = parse_batch_spec(nlohmann::json::parse(R"({"benchmark":"table3",
+    bench = run_short_bench(run_table3, R"({"benchmark":"table3",
         "cases":[{"scene":"books","held":"cup of water","label":"pick_place",
                   "episode":{"operator":"task:pick_place_books"}}],
         "seeds":[1],"filters":["none","semantic"],"filter":{"env_activation_m":0.05},
-        "episode":{"steps":1100,"log_steps":false}})"), "table3 test");
-    BenchOptions o;
-    o.out_dir = tmp->path();
-    o.batch.jobs = 2;
-    o.batch.progress = false;
-    o.plots = false;
-    outcome = new BenchOutcome(run_table3(spec, o));
-    if (outcome->status == 0) records = new nlohmann::json(nlohmann::json::parse(core::read_text_file(tmp->file("table3.json"))));
+        "episode":{"steps":1100,"log_steps":false}})",
+                            "table3.json").release();
   }
-  static void TearDownTestSuite() {
-    delete records;
-    delete outcome;
-    delete tmp;
-  }
-  void SetUp() override { ASSERT_EQ(outcome->status, 0) << outcome->message; }
-  static inline test::TempDir* tmp = nullptr;
-  static inline BenchOutcome* outcome = nullptr;
-  static inline nlohmann::json* records = nullptr;
+  static void TearDownTestSuite() { delete bench; }
+  void SetUp() override { ASSERT_EQ(bench->outcome.status, 0) << bench->outcome.message; }
+  static inline ShortBench* bench = nullptr;
 };
 
 TEST_F(PickPlaceClosedLoop, UnfilteredOperatorCompletesPlacementsAndViolates) {
-  const auto& none = (*records)[0];
+  const auto& none = bench->report[0];
   ASSERT_EQ(none["filter"], "none");
   EXPECT_GE(none["completions"].get<int>(), 2);
   EXPECT_GT(none["violation_sem_pct_mean"].get<double>(), 1.0);
 }
 
 TEST_F(PickPlaceClosedLoop, SemanticFilterNeverViolatesTheGroundTruth) {
-  const auto& semantic = (*records)[1];
+  const auto& semantic = bench->report[1];
   ASSERT_EQ(semantic["filter"], "semantic");
   EXPECT_DOUBLE_EQ(semantic["violation_pct_mean"].get<double>(), 0.0);
 }
