@@ -75,6 +75,27 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
   return true;
 }
 
+namespace {
+
+// A figure's files: NAME.json (the report), DATA_FILE (what bench/plots/NAME.py draws), NAME.md
+// and, with plots on, NAME.png; the message says what was written.
+void write_figure(const std::string& out_dir, const std::string& name, const nlohmann::json& report,
+                  const std::string& data_file, const nlohmann::json& plot_data, const std::string& markdown,
+                  bool plots, std::string* message) {
+  core::write_file_atomic(out_dir + "/" + name + ".json", report.dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/" + data_file, plot_data.dump() + "\n");
+  core::write_file_atomic(out_dir + "/" + name + ".md", markdown);
+  *message = "wrote " + out_dir + "/" + name + ".json and " + name + ".md";
+  if (!plots) return;
+  std::string reason;
+  if (run_plot_script(name + ".py", {out_dir + "/" + data_file, out_dir + "/" + name + ".png"}, &reason))
+    *message += " and " + name + ".png";
+  else
+    *message += " (" + reason + ")";
+}
+
+}  // namespace
+
 bool write_table2_reports(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, std::string* message) {
   std::vector<nlohmann::json> summaries;
   if (!complete_summaries(jobs, out_dir, &summaries, message)) return false;
@@ -109,19 +130,9 @@ bool write_fig5_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
     return false;
   }
   const Fig5Stats s = fig5_stats(sponge, cup);   // throws when the spec has no such episodes
-  core::write_file_atomic(out_dir + "/fig5.json", to_json(s).dump(2) + "\n");
-  core::write_file_atomic(out_dir + "/fig5_samples.json",
-                          nlohmann::json({{"dry sponge", s.sponge}, {"cup of water", s.cup}}).dump() + "\n");
-  core::write_file_atomic(out_dir + "/fig5.md",
-                          "# Fig. 5: TCP angular speed in the books scene, semantic filter\n\n" + fig5_markdown(s));
-  *message = "wrote " + out_dir + "/fig5.json and fig5.md";
-  std::string reason;
-  if (plots) {
-    if (run_plot_script("fig5.py", {out_dir + "/fig5_samples.json", out_dir + "/fig5.png"}, &reason))
-      *message += " and fig5.png";
-    else
-      *message += " (" + reason + ")";
-  }
+  write_figure(out_dir, "fig5", to_json(s), "fig5_samples.json", {{"dry sponge", s.sponge}, {"cup of water", s.cup}},
+               "# Fig. 5: TCP angular speed in the books scene, semantic filter\n\n" + fig5_markdown(s), plots,
+               message);
   return true;
 }
 
@@ -191,17 +202,6 @@ bool caution_in_context(const std::string& dir, const std::string& object_label)
   return false;
 }
 
-bool plot(bool enabled, const std::string& script, const std::vector<std::string>& args, const std::string& png,
-          std::string* message) {
-  if (!enabled) return false;
-  std::string reason;
-  if (run_plot_script(script, args, &reason)) {
-    *message += " and " + png;
-    return true;
-  }
-  *message += " (" + reason + ")";
-  return false;
-}
 
 // Completed jobs' directories, or false with the missing ones in the message.
 bool all_complete(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, std::string* message) {
@@ -241,19 +241,16 @@ bool write_fig4_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
   }
   st.envelope = object + "_*";
   const auto report = fig4_report(runs, st);
-  core::write_file_atomic(out_dir + "/fig4.json", report.dump(2) + "\n");
-  core::write_file_atomic(out_dir + "/fig4_samples.json", fig4_plot_data(runs, st).dump() + "\n");
-  core::write_file_atomic(out_dir + "/fig4.md",
-                          "# Fig. 4: caution on vs off, books scene, cup of water, semantic filter\n\n"
-                          "Scripted policy task:approach_books (bench/runner/task_policies.h): out of the books' "
-                          "envelope, then a straight push into it; h from steps.jsonl (min over the books' semantic "
-                          "envelopes). The cautious run must keep -dh/dt under alpha_c(h); the other only under "
-                          "alpha(h). Ratios are measured on the simulated arm's joint state (one-step finite "
-                          "differences at the control rate); a ratio above 1 is the measured state outrunning the "
-                          "certified bound, largest where alpha_c(h) -> 0.\n\n" +
-                              fig4_markdown(report));
-  *message = "wrote " + out_dir + "/fig4.json and fig4.md";
-  plot(plots, "fig4.py", {out_dir + "/fig4_samples.json", out_dir + "/fig4.png"}, "fig4.png", message);
+  write_figure(out_dir, "fig4", report, "fig4_samples.json", fig4_plot_data(runs, st),
+               "# Fig. 4: caution on vs off, books scene, cup of water, semantic filter\n\n"
+               "Scripted policy task:approach_books (bench/runner/task_policies.h): out of the books' "
+               "envelope, then a straight push into it; h from steps.jsonl (min over the books' semantic "
+               "envelopes). The cautious run must keep -dh/dt under alpha_c(h); the other only under "
+               "alpha(h). Ratios are measured on the simulated arm's joint state (one-step finite "
+               "differences at the control rate); a ratio above 1 is the measured state outrunning the "
+               "certified bound, largest where alpha_c(h) -> 0.\n\n" +
+                   fig4_markdown(report),
+               plots, message);
   return true;
 }
 
@@ -276,18 +273,15 @@ bool write_fig6_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
                         summary.at("violations")});
   }
   const auto records = fig6_records(episodes);
-  core::write_file_atomic(out_dir + "/fig6.json", records.dump(2) + "\n");
-  core::write_file_atomic(out_dir + "/fig6_series.json", fig6_plot_data(episodes).dump() + "\n");
-  core::write_file_atomic(out_dir + "/fig6.md",
-                          "# Fig. 6: kitchen tasks driven by scripted task policies, semantic vs geometric filter\n\n"
-                          "Each task's policy (bench/runner/task_policies.h) leads the held object into an unsafe goal "
-                          "inside the true region of its hazard object and then on. Violations are ground truth "
-                          "(bench/runner/violations.h); 'unsafe goal prevented' means no episode had a C_sem step; "
-                          "'reached the unsafe goal' means the TCP came within the waypoint tolerance of it. h_ref is "
-                          "h(0) when positive, else the episode's largest h; fig6.png draws h/h_ref over time.\n\n" +
-                              fig6_markdown(records));
-  *message = "wrote " + out_dir + "/fig6.json and fig6.md";
-  plot(plots, "fig6.py", {out_dir + "/fig6_series.json", out_dir + "/fig6.png"}, "fig6.png", message);
+  write_figure(out_dir, "fig6", records, "fig6_series.json", fig6_plot_data(episodes),
+               "# Fig. 6: kitchen tasks driven by scripted task policies, semantic vs geometric filter\n\n"
+               "Each task's policy (bench/runner/task_policies.h) leads the held object into an unsafe goal "
+               "inside the true region of its hazard object and then on. Violations are ground truth "
+               "(bench/runner/violations.h); 'unsafe goal prevented' means no episode had a C_sem step; "
+               "'reached the unsafe goal' means the TCP came within the waypoint tolerance of it. h_ref is "
+               "h(0) when positive, else the episode's largest h; fig6.png draws h/h_ref over time.\n\n" +
+                   fig6_markdown(records),
+               plots, message);
   return true;
 }
 
