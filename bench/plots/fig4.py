@@ -1,13 +1,7 @@
 #!/usr/bin/env python3
 """Fig. 4: -dh/dt against h for caution on and off, with alpha(h) and alpha_c(h); y axis inverted
 like the paper's. Usage: fig4.py SAMPLES_JSON OUT_PNG  (written by `semsafe bench fig4`)."""
-import json
-import os
-import sys
-
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from plot_io import plt, read_input, save
 
 
 def class_k(alpha, h, weight):
@@ -16,10 +10,7 @@ def class_k(alpha, h, weight):
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: fig4.py SAMPLES_JSON OUT_PNG")
-    with open(sys.argv[1]) as f:
-        data = json.load(f)
+    data = read_input("usage: fig4.py SAMPLES_JSON OUT_PNG")
     fig, ax = plt.subplots(figsize=(5, 3.6))
     colours = {True: "tab:red", False: "tab:blue"}
     for case in data["cases"]:
@@ -38,10 +29,7 @@ def main():
     ax.set_title("books scene, cup of water: caution on vs off")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    # Written beside the target and renamed, so a failed plot never leaves half a PNG.
-    tmp = sys.argv[2] + ".tmp.png"
-    fig.savefig(tmp, dpi=150)
-    os.replace(tmp, sys.argv[2])
+    save(fig, dpi=150)
 
 
 if __name__ == "__main__":

@@ -1,19 +1,11 @@
 #!/usr/bin/env python3
 """Fig. 5 box plot: TCP angular speed, dry sponge (rotation free) vs cup of water (constrained).
 Usage: fig5.py SAMPLES_JSON OUT_PNG  (written by `semsafe bench fig5`)."""
-import json
-import sys
-
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from plot_io import plt, read_input, save
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: fig5.py SAMPLES_JSON OUT_PNG")
-    with open(sys.argv[1]) as f:
-        data = json.load(f)
+    data = read_input("usage: fig5.py SAMPLES_JSON OUT_PNG")
     fig, ax = plt.subplots(figsize=(4, 3.2))
     box = ax.boxplot([data["dry sponge"], data["cup of water"]], labels=["dry sponge", "cup of water"],
                      showfliers=False, patch_artist=True)
@@ -23,7 +15,7 @@ def main():
     ax.set_ylabel("end-effector angular speed (rad/s)")
     ax.set_title("books scene, semantic filter")
     fig.tight_layout()
-    fig.savefig(sys.argv[2], dpi=150)
+    save(fig, dpi=150)
 
 
 if __name__ == "__main__":

@@ -2,22 +2,13 @@
 """Fig. 6: normalised semantic CBF value of each kitchen task's hazard over time, semantic filter
 (blue) vs geometric filter (grey), one subplot per task; below 0 the unsafe region's envelope is
 entered. Usage: fig6.py SERIES_JSON OUT_PNG  (written by `semsafe bench kitchen`)."""
-import json
-import os
-import sys
-
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from plot_io import plt, read_input, save
 
 COLOURS = {"semantic": "tab:blue", "geometric": "tab:gray", "none": "tab:orange"}
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: fig6.py SERIES_JSON OUT_PNG")
-    with open(sys.argv[1]) as f:
-        data = json.load(f)
+    data = read_input("usage: fig6.py SERIES_JSON OUT_PNG")
     tasks = list(data.keys())
     fig, axes = plt.subplots(1, len(tasks), figsize=(3.2 * len(tasks), 3.0), sharey=True, squeeze=False)
     for ax, task in zip(axes[0], tasks):
@@ -33,9 +24,7 @@ def main():
     axes[0][0].set_ylabel("h / h_ref (clipped to [-0.25, 1.1])")
     axes[0][0].legend(fontsize=7)
     fig.tight_layout()
-    tmp = sys.argv[2] + ".tmp.png"
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, sys.argv[2])
+    save(fig, dpi=120)
 
 
 if __name__ == "__main__":
