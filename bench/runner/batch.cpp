@@ -239,11 +239,11 @@ class CaseCache {
  public:
   std::shared_ptr<const CaseInputs> get(const EpisodeConfig& c, const std::string& out_dir) {
     const CaseSource source = case_source(c, out_dir);
-    const auto scene = sim::load_scene(c.scene, c.seed);
     const nlohmann::json key = {{"scene", c.scene}, {"seed", c.seed}, {"held", c.held}, {"pipeline", to_json(c.pipeline)},
                                 {"cases_dir", source.cases_dir}, {"cases_path", source.cases_path},
                                 {"spacing", c.surface_spacing_m}, {"context", c.context_path}};
     return once(inputs_, key.dump(), [&] {
+      const auto scene = sim::load_scene(c.scene, c.seed);
       if (uses_scan(c.pipeline))
         once(maps_, case_map_dir(source.cases_dir, c.scene, c.seed, c.pipeline),
              [&] { return std::make_shared<const std::string>(prepare_case_map(scene, c.pipeline, source.cases_dir)); });
