@@ -50,7 +50,7 @@ struct CautionClosedLoop : ::testing::Test {
     bench = run_short_bench(run_fig4, R"({"benchmark":"fig4",
         "cases":[{"scene":"books","held":"cup of water","label":"caution_on","filter":{"caution_weight":0.25}},
                  {"scene":"books","held":"cup of water","label":"caution_off","filter":{"caution_weight":1.0}}],
-        "seeds":[1],"filters":["semantic"],"filter":{"env_activation_m":0.05},"teleop":{"noise_m_s":0.0},
+        "seeds":[1],"filters":["semantic"],"teleop":{"noise_m_s":0.0},
         "episode":{"steps":420,"operator":"task:approach_books","log_steps":true}})",
                             "fig4.json").release();
   }

@@ -103,7 +103,7 @@ struct ToasterClosedLoop : ::testing::Test {
     bench = run_short_bench(run_kitchen, R"({"benchmark":"kitchen",
         "cases":[{"scene":"kitchen","held":"cup of water","label":"toaster_cup_of_water",
                   "episode":{"operator":"task:toaster_cup_of_water"}}],
-        "seeds":[1],"filters":["geometric","semantic"],"filter":{"env_activation_m":0.05},
+        "seeds":[1],"filters":["geometric","semantic"],
         "episode":{"steps":270,"log_steps":true}})",
                             "fig6.json").release();
   }

@@ -46,7 +46,7 @@ struct PickPlaceClosedLoop : ::testing::Test {
     bench = run_short_bench(run_table3, R"({"benchmark":"table3",
         "cases":[{"scene":"books","held":"cup of water","label":"pick_place",
                   "episode":{"operator":"task:pick_place_books"}}],
-        "seeds":[1],"filters":["none","semantic"],"filter":{"env_activation_m":0.05},
+        "seeds":[1],"filters":["none","semantic"],
         "episode":{"steps":1100,"log_steps":false}})",
                             "table3.json").release();
   }
