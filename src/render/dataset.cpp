@@ -42,7 +42,7 @@ Eigen::Isometry3d perturb(const Eigen::Isometry3d& T, double sigma_m, double sig
 
 nlohmann::json settings_json(const RenderSettings& s, const OrbitSettings& orbit) {
   return {{"width", s.width}, {"height", s.height}, {"frames", s.frames}, {"held", s.held},
-          {"robot_pose", s.robot_pose}, {"seed", s.seed},
+          {"robot_pose", s.robot_pose}, {"seed", s.seed}, {"shadows", s.shadows},
           {"noise", {{"depth_noise", s.depth_noise}, {"sigma_base_m", s.noise.sigma_base_m},
                      {"sigma_quadratic_per_m", s.noise.sigma_quadratic_per_m}, {"edge_jump_m", s.noise.edge_jump_m},
                      {"edge_dropout_prob", s.noise.edge_dropout_prob},
@@ -117,7 +117,6 @@ bool SceneScan::next(ScanFrame& out) {
 
 DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSettings& s,
                               const std::string& out_dir) {
-  if (s.frames < 1) throw RenderError("frames must be at least 1");
   const auto start = std::chrono::steady_clock::now();
   SceneScan scan(scene, s);
   const OrbitSettings& orbit = scan.orbit();
