@@ -1,0 +1,2 @@
+# tests/core/: output folders and files (no command deletes or overwrites what it did not create).
+semsafe_gtest(core_tests SOURCES output_dir_test.cpp DEPS semsafe_core)
