@@ -15,6 +15,7 @@
 
 #include "bench/runner/ground_truth_context.h"
 #include "core/io.h"
+#include "core/progress.h"
 
 namespace semsafe::runner {
 namespace {
@@ -34,34 +35,6 @@ nlohmann::json deterministic_part(nlohmann::json s) {
   for (const char* key : {"solve_us", "filter_step_us"}) s.erase(key);
   return s;
 }
-
-class Progress {
- public:
-  Progress(int total, bool enabled) : total_(total), enabled_(enabled), tty_(isatty(STDOUT_FILENO) != 0) {}
-  void done(const std::string& line) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++finished_;
-    if (!enabled_) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double eta = finished_ > 0 ? elapsed / finished_ * (total_ - finished_) : 0.0;
-    if (tty_) {
-      constexpr int kWidth = 30;
-      const int filled = total_ > 0 ? kWidth * finished_ / total_ : kWidth;
-      std::printf("\r[%s%s] %d/%d  %.0f s elapsed, ETA %.0f s  ", std::string(filled, '#').c_str(),
-                  std::string(kWidth - filled, ' ').c_str(), finished_, total_, elapsed, eta);
-      if (finished_ == total_) std::printf("\n");
-    } else {
-      std::printf("[%d/%d] %s (ETA %.0f s)\n", finished_, total_, line.c_str(), eta);
-    }
-    std::fflush(stdout);
-  }
-
- private:
-  int total_, finished_ = 0;
-  bool enabled_, tty_;
-  Clock::time_point start_ = Clock::now();
-  std::mutex mutex_;
-};
 
 // The spec-wide sections of a raw spec (validated later by parse_batch_spec).
 nlohmann::json spec_sections_of(const nlohmann::json& j) {
@@ -304,10 +277,10 @@ BatchResult run_batch(const std::vector<EpisodeJob>& jobs, const std::string& ou
     todo.push_back(&job);
   }
   if (options.progress)
-    std::printf("%zu episodes: %d complete, %zu to run on %d thread(s)\n", jobs.size(), result.skipped, todo.size(),
+    std::fprintf(stderr, "%zu episodes: %d complete, %zu to run on %d thread(s)\n", jobs.size(), result.skipped, todo.size(),
                 std::max(1, options.jobs));
   CaseCache cases;
-  Progress progress(static_cast<int>(todo.size()), options.progress);
+  core::Progress progress(static_cast<int>(todo.size()), options.progress);
   std::mutex mutex;
   parallel_for(todo.size(), options.jobs, [&](std::size_t i) {
     const EpisodeJob& job = *todo[i];

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 
+#include "bench/runner/context_match.h"
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/ground_truth_objects.h"
 #include "core/hash.h"
@@ -241,6 +242,12 @@ CaseInputs prepare_case_inputs(const sim::SceneDescription& scene, const CaseSou
     in.context = case_context(scene, source.held, objects, source.pipeline, source.cases_path, source.cases_dir,
                               &in.warnings);
   }
+  // Whatever its source, the context must be this episode's (a user's file most of all).
+  const std::string where = source.context_path.empty() ? "context (" + std::string(to_string(source.pipeline.context)) + ")"
+                                                        : source.context_path;
+  const ContextMatch match = match_context_to_episode(in.context, source.held, objects, where);
+  in.warnings.insert(in.warnings.end(), match.warnings.begin(), match.warnings.end());
+  in.context_defaults = static_cast<int>(match.defaulted_labels.size());
   const auto fitter = make_case_fitter(source.pipeline);
   in.envelopes = envelopes::build_envelopes(objects, in.context, envelope_workspace(scene), *fitter);
   return in;

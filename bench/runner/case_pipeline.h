@@ -101,6 +101,7 @@ struct CaseInputs {
   context::SemanticContext context;
   envelopes::Envelopes envelopes;
   std::vector<std::string> warnings;
+  int context_defaults = 0;            // scene labels a --context file did not name (context_match.h)
 };
 
 // Maps the scan (unless mapped), synthesises or loads the context and fits the envelopes. A batch

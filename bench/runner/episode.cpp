@@ -319,6 +319,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     }
     for (size_t g = 0; g < semantic.group_names().size(); ++g) row[semantic.group_names()[g]] = group_h[g];
     if (checker) row["violates"] = violated.kinds();
+    if (step == 0 && !warnings.empty()) row["warnings"] = warnings;   // the log says what the summary says
     log->write(row);
 
     backend->send_velocity(to_joints(u_cert));
@@ -367,7 +368,8 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"deviation_norm", to_json(percentiles(deviation))},
             {"tcp_angular_speed", to_json(percentiles(angular_speed))},
             {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()},
-            {"pipeline", pipeline_used}, {"start_violates", start_violates}, {"warnings", warnings}};
+            {"pipeline", pipeline_used}, {"start_violates", start_violates},
+            {"context_defaults", inputs.context_defaults}, {"warnings", warnings}};
   core::write_file_atomic(out_dir + "/summary.csv", summary_csv(s.json));
   core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/config.json", to_json(config).dump(2) + "\n");

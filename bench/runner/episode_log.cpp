@@ -10,7 +10,8 @@
 
 namespace semsafe::runner {
 
-EpisodeLog::EpisodeLog(const std::string& path) : path_(path), partial_(path + ".partial") {
+// Named like core::write_file_atomic's temporaries, so that the next run removes one a killed run left.
+EpisodeLog::EpisodeLog(const std::string& path) : path_(path), partial_(path + ".tmp." + std::to_string(::getpid())) {
   file_ = std::fopen(partial_.c_str(), "wb");
   if (!file_) throw core::IoError(partial_ + ": cannot open for writing");
 }

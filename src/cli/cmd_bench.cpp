@@ -5,6 +5,8 @@
 #include <thread>
 
 #include "bench/runner/benchmarks.h"
+#include <nlohmann/json.hpp>
+
 #include "cli/commands.h"
 #include "llm/synth/evaluation.h"
 
@@ -12,7 +14,7 @@ namespace semsafe::cli {
 namespace {
 
 struct BenchArgs {
-  std::string config, out = "results", shard = "0/1";
+  std::string config, out, shard = "0/1";
   bool quick = false, no_plots = false;
   int jobs = 0;
 };
@@ -25,8 +27,10 @@ struct Configs {
 void add_batch_options(CLI::App* cmd, const std::shared_ptr<BenchArgs>& a, const Configs& configs) {
   cmd->add_option("--config", a->config, "Run specification JSON (default bench/configs/" + configs.full + ")");
   cmd->add_flag("--quick", a->quick, "Use bench/configs/" + configs.quick + " (a few short episodes)");
-  cmd->add_option("--jobs", a->jobs, "Episodes in parallel (default: hardware threads)");
-  cmd->add_option("--out", a->out, "Output directory (episodes/, reports)")->capture_default_str();
+  cmd->add_option("--jobs", a->jobs, "Episodes in parallel (default: hardware threads)")->check(CLI::Range(1, 1024));
+  // Required: no default may write into the committed results/ (they change only by an explicit copy).
+  cmd->add_option("--out", a->out, "Output directory (episodes/, cases/, reports; a new folder or one of bench's own)")
+      ->required();
   cmd->add_option("--shard", a->shard, "Run only shard I of N (I/N, 0-based)")->capture_default_str();
   cmd->add_flag("--no-plots", a->no_plots, "Skip the PNG plots");
 }
@@ -49,11 +53,14 @@ const Configs kTable2{"table2.json", "quick.json"}, kFig5{"fig5.json", "quick.js
     kFig4{"fig4.json", "quick_fig4.json"}, kKitchen{"kitchen.json", "quick_kitchen.json"},
     kTable3{"table3.json", "quick_table3.json"};
 
+// The run's figures on stdout; a failure (episodes that failed, reports that could not be made) on
+// stderr, as every error.
 int report(const char* name, const runner::BenchOutcome& r) {
   std::printf("bench %s: ran %d, reused %d episodes in %.1f s wall (%.0f s simulated, real-time factor %.1f)\n", name,
               r.batch.ran, r.batch.skipped, r.batch.wall_s, r.batch.simulated_s,
               r.batch.wall_s > 0 ? r.batch.simulated_s / r.batch.wall_s : 0.0);
-  std::printf("bench %s: %s\n", name, r.message.c_str());
+  std::fprintf(r.status == 0 ? stdout : stderr, "%s%s: %s\n", r.status == 0 ? "" : "semsafe ",
+               (std::string("bench ") + name).c_str(), r.message.c_str());
   return r.status;
 }
 
@@ -67,6 +74,7 @@ void add_benchmark(CLI::App& bench, const char* name, const char* help, const Co
   cmd->callback([args, name, command, configs, fn] {
     run_guarded(command.c_str(), [&] {
       const auto spec = runner::load_batch_spec(spec_path(*args, configs));
+      const core::OutputDir out = claim_output(args->out, "bench", nullptr);
       return report(name, fn(spec, bench_options(*args)));
     });
   });
@@ -93,6 +101,7 @@ void register_bench_commands(CLI::App& app) {
   all_cmd->callback([all] {
     run_guarded("bench all", [&] {
       const auto options = bench_options(*all);
+      const core::OutputDir out = claim_output(all->out, "bench", nullptr);
       int status = report("table2", runner::run_table2(runner::load_batch_spec(spec_path(*all, kTable2)), options));
       // The others use their own configurations (--config names Table II's); Fig. 5 reuses Table
       // II's books episodes when the settings agree (same ids, same --out).
@@ -116,6 +125,7 @@ void register_bench_commands(CLI::App& app) {
   merge_cmd->add_option("--out", merge->out, "Merged output directory")->required();
   merge_cmd->callback([merge] {
     run_guarded("bench merge", [&] {
+      const core::OutputDir out = claim_output(merge->out, "bench", nullptr);
       const int n = runner::merge_runs(merge->dirs, merge->out);
       std::printf("bench merge: %d episode(s) into %s; run `semsafe bench table2 --out %s` for the tables\n", n,
                   merge->out.c_str(), merge->out.c_str());

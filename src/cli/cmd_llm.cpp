@@ -5,6 +5,9 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
 #include "core/io.h"
@@ -73,6 +76,7 @@ void register_synth(CLI::App& app) {
     LlmFlags llm;
     std::string held, description, out;
     std::vector<std::string> objects;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("synth", "Synthesise the semantic context S(o) for a held object in a scene");
@@ -80,9 +84,12 @@ void register_synth(CLI::App& app) {
   cmd->add_option("--objects", opt->objects, "Scene labels, comma-separated")->delimiter(',');
   cmd->add_option("--scene-description", opt->description, "Free-text description of the scene");
   cmd->add_option("--out", opt->out, "Also write the context JSON to this file");
+  cmd->add_flag("--overwrite", opt->overwrite, "Replace an existing --out file");
   add_llm_flags(cmd, opt->llm, true);
   cmd->callback([opt] {
     run_guarded("synth", [opt] {
+      check_held_label(opt->held);
+      if (!opt->out.empty()) core::check_output_file(opt->out, opt->overwrite);
       const std::string json = llm::synth_context_json(resolve(opt->llm), {opt->held, opt->objects, opt->description});
       if (!opt->out.empty()) core::write_file_atomic(opt->out, json);
       std::fputs(json.c_str(), stdout);
@@ -103,6 +110,8 @@ void register_eval(CLI::App& app) {
   add_llm_flags(cmd, opt->llm, true);
   cmd->callback([opt] {
     run_guarded("eval-synth", [opt] {
+      std::optional<core::OutputDir> out;
+      if (!opt->out.empty()) out.emplace(claim_output(opt->out, "eval-synth", nullptr));
       const llm::EvalReport r = llm::run_eval_synth(resolve(opt->llm), opt->cases, opt->out);
       print_report(r);
       if (!opt->out.empty()) std::printf("  written           %s/eval_synth.json\n", opt->out.c_str());
@@ -114,16 +123,20 @@ void register_eval(CLI::App& app) {
 void register_table1(CLI::App& app) {
   struct Options {
     LlmFlags llm;
-    std::string cases = default_cases(), out = llm::data_dir() + "/results/table1.md";
+    std::string cases = default_cases(), out;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = bench_command(app).add_subcommand(
       "table1", "Table I: single- vs multi-prompt precision/recall (offline backend unless a model is configured)");
   cmd->add_option("--cases", opt->cases, "Ground truth (default llm/data/constraints.jsonl)");
-  cmd->add_option("--out", opt->out, "Markdown output (default results/table1.md)");
+  // Required: no default may write into the committed results/ (they change only by an explicit copy).
+  cmd->add_option("--out", opt->out, "Markdown output file (e.g. out/table1.md)")->required();
+  cmd->add_flag("--overwrite", opt->overwrite, "Replace an existing --out file");
   add_llm_flags(cmd, opt->llm, false);
   cmd->callback([opt] {
     run_guarded("bench table1", [opt] {
+      core::check_output_file(opt->out, opt->overwrite);
       std::string command = "semsafe bench table1";
       if (!opt->llm.config.empty()) command += " --config " + opt->llm.config;
       if (!opt->llm.backend.empty()) command += " --backend " + opt->llm.backend;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -47,16 +48,27 @@ bool load_truth(const perception::RgbdDataset& ds, sim::SceneDescription& scene,
   return true;
 }
 
+nlohmann::json settings_of(const MapOptions& o) {
+  return {{"scene", o.scene}, {"dataset", o.dataset}, {"frames", o.frames}, {"width", o.width}, {"height", o.height},
+          {"min_frames", o.min_frames}, {"seed", o.seed}, {"noise", o.noise}, {"skip_bad_frames", o.skip_bad_frames},
+          {"margin_m", o.margin_m}, {"voxel_m", o.voxel_m}, {"pose_noise_m", o.pose_noise_m},
+          {"pose_noise_deg", o.pose_noise_deg}};
+}
+
 int run_map(const MapOptions& o) {
   if (o.scene.empty() == o.dataset.empty()) throw std::invalid_argument("give exactly one of --scene and --dataset");
   const auto t0 = std::chrono::steady_clock::now();
   std::string dataset_dir = o.dataset;
-  if (!o.scene.empty()) {
-    const sim::SceneDescription scene = sim::load_scene(o.scene, o.seed);
+  std::optional<sim::SceneDescription> rendered;
+  if (!o.scene.empty()) rendered = sim::load_scene(o.scene, o.seed);   // a bad scene fails before --out is touched
+  const core::OutputDir out = claim_output(o.out, "map", settings_of(o));
+  if (rendered) {
+    const sim::SceneDescription& scene = *rendered;
     const render::RenderSettings rs =
         render::scan_settings(o.width, o.height, o.frames, o.seed, o.noise, o.pose_noise_m, o.pose_noise_deg);
     dataset_dir = (fs::path(o.out) / "dataset").string();
-    const auto summary = render::render_dataset(scene, rs, dataset_dir);
+    core::Progress progress(o.frames, true, kProgressIntervalS);
+    const auto summary = render::render_dataset(scene, rs, dataset_dir, &progress);
     std::printf("map: rendered %s: %d frames (%dx%d%s) in %.2f s -> %s\n", scene.name.c_str(), summary.frames, o.width,
                 o.height, o.noise ? ", depth and pose noise" : "", summary.seconds, dataset_dir.c_str());
   }
@@ -68,6 +80,8 @@ int run_map(const MapOptions& o) {
   po.mapper.min_supporting_frames = o.min_frames;
   po.envelopes.margin_m = o.margin_m;
   po.skip_bad_frames = o.skip_bad_frames;
+  core::Progress progress(ds.num_frames(), true, kProgressIntervalS);
+  po.progress = &progress;
   const perception::MapResult map = perception::map_dataset(ds, *inputs.segmenter, *inputs.labeller, po);
   const double map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
 
@@ -80,7 +94,7 @@ int run_map(const MapOptions& o) {
     std::printf("  object %d \"%s\" (confidence %.2f): %d frames, %zu points, %zu envelope part(s), growth %.3f\n", obj.id,
                 obj.label.c_str(), obj.confidence, obj.supporting_frames, obj.cloud.size(), obj.envelope.size(),
                 obj.envelope_stats.max_growth_factor);
-  for (const auto& w : map.warnings) std::printf("  warning: %s\n", w.c_str());
+  for (const auto& w : map.warnings) std::fprintf(stderr, "semsafe map: warning: %s\n", w.c_str());
 
   sim::SceneDescription scene;
   std::string why_not;
@@ -128,8 +142,8 @@ void register_map_commands(CLI::App& app) {
   cmd->add_flag("--noise", opt->noise, "Render with depth noise and camera-pose noise (--scene)");
   cmd->add_option("--width", opt->width, "Rendered image width (--scene)")->check(CLI::Range(16, 1280));
   cmd->add_option("--height", opt->height, "Rendered image height (--scene)")->check(CLI::Range(16, 960));
-  cmd->add_option("--margin", opt->margin_m, "Envelope margin added to every half-extent, m")->check(CLI::Range(0.0, 0.5));
-  cmd->add_option("--voxel", opt->voxel_m, "Fused cloud voxel size, m")->check(CLI::Range(0.002, 0.1));
+  cmd->add_option("--margin", opt->margin_m, "Envelope margin added to every half-extent, m")->check(finite_range(0.0, 0.5));
+  cmd->add_option("--voxel", opt->voxel_m, "Fused cloud voxel size, m")->check(finite_range(0.002, 0.1));
   cmd->add_option("--min-frames", opt->min_frames, "Objects seen in fewer frames are left out (with a warning)")
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--skip-bad-frames", opt->skip_bad_frames, "Skip unreadable frames with a warning instead of stopping");

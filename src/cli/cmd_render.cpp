@@ -1,6 +1,8 @@
 // `semsafe render`: writes the RGB-D dataset of one scene, or of every scene.
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/commands.h"
 #include "render/dataset.h"
 #include "sim/scene.h"
@@ -25,10 +27,10 @@ void register_render_commands(CLI::App& app) {
   cmd->add_option("--width", opt->width, "Image width")->check(CLI::Range(16, 1280));
   cmd->add_option("--height", opt->height, "Image height")->check(CLI::Range(16, 960));
   cmd->add_flag("--noise", opt->noise, "Apply the time-of-flight depth noise model");
-  cmd->add_option("--pose-noise-m", opt->pose_noise_m, "Std. dev. of written camera position noise (m)");
-  cmd->add_option("--pose-noise-deg", opt->pose_noise_deg, "Std. dev. of written camera rotation noise (deg)");
+  add_pose_noise_options(cmd, opt->pose_noise_m, opt->pose_noise_deg);
   cmd->callback([opt] {
     run_guarded("render", [opt] {
+      check_held_label(opt->held);
       render::RenderSettings s;
       s.width = opt->width;
       s.height = opt->height;
@@ -40,10 +42,17 @@ void register_render_commands(CLI::App& app) {
       s.pose_noise_deg = opt->pose_noise_deg;
       const bool all = opt->scene == "all";
       const auto names = all ? sim::list_scenes() : std::vector<std::string>{opt->scene};
-      for (const auto& name : names) {
-        const auto scene = sim::load_scene(name, opt->seed);
+      std::vector<sim::SceneDescription> scenes;   // every scene loads before anything is written
+      for (const auto& name : names) scenes.push_back(sim::load_scene(name, opt->seed));
+      const nlohmann::json settings = {{"scene", opt->scene}, {"frames", s.frames}, {"width", s.width},
+                                       {"height", s.height}, {"held", s.held}, {"noise", s.depth_noise},
+                                       {"seed", s.seed}, {"pose_noise_m", s.pose_noise_m},
+                                       {"pose_noise_deg", s.pose_noise_deg}};
+      const core::OutputDir out = claim_output(opt->out, "render", settings);
+      core::Progress progress(static_cast<int>(scenes.size()) * s.frames, true, kProgressIntervalS);
+      for (const auto& scene : scenes) {
         const std::string dir = all ? opt->out + "/" + scene.name : opt->out;
-        const auto summary = render::render_dataset(scene, s, dir);
+        const auto summary = render::render_dataset(scene, s, dir, &progress);
         std::printf("render: %s: %d frames (%dx%d) in %.2f s -> %s\n", scene.name.c_str(), summary.frames,
                     s.width, s.height, summary.seconds, dir.c_str());
       }

@@ -13,6 +13,7 @@ void register_run_commands(CLI::App& app) {
     runner::EpisodeConfig episode;
     std::string filter = "semantic", filter_mode = "enforce", op, config, backend, out, video;
     int steps = 0, video_every = 1;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("run", "Run one closed-loop episode through the safety filter");
@@ -24,7 +25,8 @@ void register_run_commands(CLI::App& app) {
   cmd->add_option("--operator", opt->op,
                   "Command source: teleop (scripted teleoperator, default) | adversarial (random dashes at objects)");
   cmd->add_option("--seed", opt->episode.seed, "Scene layout and operator seed")->capture_default_str();
-  cmd->add_option("--steps", opt->steps, "Control steps (default 1350 = 30 s at 45 Hz, or the config's)");
+  cmd->add_option("--steps", opt->steps, "Control steps (default 1350 = 30 s at 45 Hz, or the config's)")
+      ->check(CLI::Range(1, 100000000));
   cmd->add_option("--context", opt->episode.context_path,
                   "Semantic context JSON (default: the ground truth of llm/data/constraints.jsonl)");
   cmd->add_option("--config", opt->config, "Run configuration JSON (robot, filter, teleop, episode)");
@@ -32,7 +34,8 @@ void register_run_commands(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Output directory")->required();
   cmd->add_option("--video", opt->video,
                   "Also write an MP4 replay (fixed camera, envelopes coloured by h, CBF overlay; semsafe video)");
-  cmd->add_option("--video-every", opt->video_every, "Draw every n-th step in the video")->check(CLI::PositiveNumber);
+  cmd->add_flag("--overwrite", opt->overwrite, "Replace an existing --video file");
+  cmd->add_option("--video-every", opt->video_every, "Draw every n-th step in the video")->check(CLI::Range(1, 1000000));
   cmd->callback([opt] {
     run_guarded("run", [opt] {
       auto& e = opt->episode;
@@ -46,11 +49,14 @@ void register_run_commands(CLI::App& app) {
       if (!opt->op.empty()) e.operator_kind = opt->op;
       runner::VideoOptions video;
       video.every = opt->video_every;
+      check_held_label(e.held);
       if (!opt->video.empty()) {
         if (!e.log_steps)
           throw std::runtime_error("--video needs the step log (the configuration sets episode.log_steps false)");
         runner::check_video_options(video, opt->video);   // before the episode, not after it
+        core::check_output_file(opt->video, opt->overwrite);
       }
+      const core::OutputDir out = claim_output(opt->out, "run", runner::to_json(e));
       const auto s = runner::run_episode(e, opt->out);
       std::printf("run: %s held=%s filter=%s%s seed=%llu: %d steps, min h sem %.4g env %.4g self %.4g lim %.4g, "
                   "relaxed %d, safe stops %d -> %s\n",

@@ -1,7 +1,13 @@
 #include "cli/commands.h"
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/hash.h"
 
 namespace semsafe::cli {
 namespace {
@@ -16,8 +22,41 @@ void run_guarded(const char* command, const std::function<int()>& body) {
     set_exit_status(body());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "semsafe %s: %s\n", command, e.what());
-    set_exit_status(1);
+    set_exit_status(kRunErrorExit);
   }
+}
+
+core::OutputDir claim_output(const std::string& path, const std::string& command, const nlohmann::json& settings) {
+  const std::string id = settings.is_null() ? "" : core::hex64(core::fnv1a64(settings.dump()));
+  core::OutputDir dir = core::OutputDir::claim(path, command, id);
+  if (dir.stale_temporaries_removed() > 0)
+    std::fprintf(stderr, "semsafe %s: %s: removed %d temporary file(s) left by killed runs\n", command.c_str(),
+                 path.c_str(), dir.stale_temporaries_removed());
+  return dir;
+}
+
+void check_held_label(const std::string& held, const char* flag) {
+  if (held.empty()) throw std::invalid_argument(std::string(flag) + ": empty ('none' is the word for empty-handed)");
+}
+
+CLI::Validator finite_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v)) return "'" + text + "' is not a number";
+        if (!std::isfinite(v) || v < lo || v > hi)
+          return "'" + text + "' is not a finite number in [" + CLI::detail::to_string(lo) + ", " +
+                 CLI::detail::to_string(hi) + "]";
+        return "";
+      },
+      "FLOAT in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
+
+void add_pose_noise_options(CLI::App* cmd, double& pose_noise_m, double& pose_noise_deg) {
+  cmd->add_option("--pose-noise-m", pose_noise_m, "Std. dev. of written camera position noise (m, 0 to 0.1)")
+      ->check(finite_range(0.0, 0.1));
+  cmd->add_option("--pose-noise-deg", pose_noise_deg, "Std. dev. of written camera rotation noise (deg, 0 to 10)")
+      ->check(finite_range(0.0, 10.0));
 }
 
 CLI::App& bench_command(CLI::App& app) {

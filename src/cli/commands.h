@@ -4,8 +4,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <functional>
+#include <string>
+
+#include "core/output_dir.h"
 
 namespace semsafe::cli {
 
@@ -13,6 +17,29 @@ void register_all_commands(CLI::App& app);
 
 // Runs body; maps exceptions to a one-line message and exit status 1.
 void run_guarded(const char* command, const std::function<int()>& body);
+
+// Claims a command's output folder (core/output_dir.h) before anything is written to it, with the
+// settings identified by a hash of `settings` (null: the command tracks its settings itself); says
+// on stderr how many temporaries of killed runs it removed.
+core::OutputDir claim_output(const std::string& path, const std::string& command, const nlohmann::json& settings);
+
+// A held-object label given on the command line: "" is refused ("none" is the word for
+// empty-handed). Throws std::invalid_argument naming the flag.
+void check_held_label(const std::string& held, const char* flag = "--held");
+
+// A number in [lo, hi], finite: CLI::Range lets NaN through (every comparison with NaN is false).
+CLI::Validator finite_range(double lo, double hi);
+
+// --pose-noise-m and --pose-noise-deg: standard deviations of the written camera-pose noise, finite
+// and within what a SLAM or motion-capture pose can be off by (10 cm, 10 degrees).
+void add_pose_noise_options(CLI::App* cmd, double& pose_noise_m, double& pose_noise_deg);
+
+// Seconds between progress lines off a terminal, for render and map.
+inline constexpr double kProgressIntervalS = 5.0;
+
+// Exit statuses: 0 success, 1 an error of the run (bad file, value, model), 2 a usage error.
+inline constexpr int kRunErrorExit = 1;
+inline constexpr int kUsageErrorExit = 2;
 
 void set_exit_status(int status);
 int exit_status();

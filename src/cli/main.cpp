@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("semsafe"));
   CLI::App app{"semsafe: semantic safety filter simulation and benchmarking harness for the FR3"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("semsafe ") + SEMSAFE_VERSION);
   // Usage errors as one line, like every other error of the CLI.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return std::string("semsafe: ") + e.what() + " (see --help)\n";
@@ -22,7 +23,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error exits 2 (errors of a run exit 1), whatever
+    // CLI11's own code for it (105, 106, ...).
+    return app.exit(e) == 0 ? 0 : semsafe::cli::kUsageErrorExit;
   }
   return semsafe::cli::exit_status();
 }

@@ -36,6 +36,7 @@ MapResult map_frames(int num_frames, const FrameLoader& load, const CameraIntrin
       builder.add_warning(std::string("frame skipped: ") + e.what());
       ++skipped;
     }
+    if (options.progress) options.progress->done("frame " + std::to_string(i));
   }
   if (skipped == num_frames)
     throw DatasetError(source + ": every frame was unusable (" + std::to_string(skipped) + " skipped)");

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "core/progress.h"
 #include "perception/dataset_reader.h"
 #include "perception/labeller.h"
 #include "perception/map_envelopes.h"
@@ -18,6 +19,7 @@ struct PipelineOptions {
   MapperConfig mapper;
   EnvelopeOptions envelopes;
   bool skip_bad_frames = false;   // false: a bad frame stops the run; true: skipped with a warning
+  core::Progress* progress = nullptr;   // told of each frame fused, if given (not a setting)
 };
 
 struct DatasetInputs {

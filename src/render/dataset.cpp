@@ -115,15 +115,49 @@ bool SceneScan::next(ScanFrame& out) {
   return true;
 }
 
+namespace {
+
+// What render_dataset writes into its folder; dataset.json, its completion mark, comes last.
+const char* const kDatasetEntries[] = {"color", "depth", "seg", "intrinsics.json", "objects.json",
+                                       "poses.txt", "associations.txt", "dataset.json"};
+
+bool is_dataset_entry(const std::string& name) {
+  for (const char* e : kDatasetEntries)
+    if (name == e) return true;
+  return false;
+}
+
+// A folder render_dataset may write into: absent, empty, or holding only a dataset of ours (and
+// the output marker, lock and temporaries of a semsafe command). Anything else is the user's.
+void check_dataset_target(const fs::path& target) {
+  std::error_code ec;
+  if (!fs::exists(target, ec)) return;
+  if (!fs::is_directory(target, ec)) throw RenderError(target.string() + ": exists and is not a folder (nothing was changed)");
+  for (const auto& entry : fs::directory_iterator(target)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = is_dataset_entry(name) || name.rfind(".semsafe-output.", 0) == 0 ||
+                      name.find(".partial-") != std::string::npos || name.find(".tmp.") != std::string::npos;
+    if (!ours)
+      throw RenderError(target.string() + ": holds '" + name +
+                        "', which is not part of a semsafe dataset (give a new or empty folder; nothing was changed)");
+  }
+}
+
+}  // namespace
+
 DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSettings& s,
-                              const std::string& out_dir) {
+                              const std::string& out_dir, core::Progress* progress) {
   const auto start = std::chrono::steady_clock::now();
+  const fs::path target(out_dir);
+  check_dataset_target(target);
+  const bool created = !fs::exists(target);
   SceneScan scan(scene, s);
   const OrbitSettings& orbit = scan.orbit();
 
-  const fs::path target(out_dir);
-  const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(staging);
+  // Staged inside the target, so nothing outside the folder the user named is ever touched.
+  const fs::path staging = target / (".render.partial-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(staging, ec);   // this process's own, from an earlier call
   for (const char* sub : {"color", "depth", "seg"}) core::make_directories((staging / sub).string());
 
   std::ostringstream poses, assoc;
@@ -138,6 +172,7 @@ DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSe
       write_png((staging / "seg" / name).string(), frame.seg);
       poses << frame.pose_line;
       assoc << frame.index << " color/" << name << " depth/" << name << " seg/" << name << '\n';
+      if (progress) progress->done(scene.name + " frame " + std::to_string(frame.index));
     }
     const Intrinsics& K = scan.intrinsics();
     nlohmann::json intr = {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy},
@@ -154,14 +189,16 @@ DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSe
     core::write_file_atomic((staging / "objects.json").string(), objects.dump(2) + "\n");
     core::write_file_atomic((staging / "poses.txt").string(), poses.str());
     core::write_file_atomic((staging / "associations.txt").string(), assoc.str());
-    // dataset.json last: its presence marks a complete dataset.
     core::write_file_atomic((staging / "dataset.json").string(), meta.dump(2) + "\n");
-    fs::remove_all(target);
-    if (target.has_parent_path()) core::make_directories(target.parent_path().string());
-    fs::rename(staging, target);
+    // The previous dataset (ours: check_dataset_target) goes, completion mark first; the new one
+    // comes in with its completion mark last.
+    fs::remove(target / "dataset.json");
+    for (const char* e : kDatasetEntries) fs::remove_all(target / e);
+    for (const char* e : kDatasetEntries) fs::rename(staging / e, target / e);
+    fs::remove(staging);
   } catch (...) {
-    std::error_code ec;
     fs::remove_all(staging, ec);
+    if (created) fs::remove(target, ec);   // only if empty: what we created and nothing else
     throw;
   }
   DatasetSummary summary;

@@ -11,6 +11,7 @@
 #include "render/camera_trajectory.h"
 #include "render/depth_noise.h"
 #include "render/rgbd_frame.h"
+#include "core/progress.h"
 #include "sim/scene.h"
 
 namespace semsafe::render {
@@ -72,10 +73,13 @@ struct DatasetSummary {
 };
 
 // Renders and writes DIR/{dataset.json, intrinsics.json, objects.json, poses.txt,
-// associations.txt, color/, depth/, seg/}. The dataset is built in a sibling temporary directory
-// and renamed into place at the end, so an interrupted run leaves no half-written DIR; an existing
-// DIR is replaced. Throws RenderError / SceneError / IoError with a one-line message.
+// associations.txt, color/, depth/, seg/}. The dataset is staged in a temporary folder inside DIR
+// and moved into place at the end (dataset.json, which marks it complete, last), so an interrupted
+// run never leaves a dataset that looks complete. DIR may be absent, empty, or hold an earlier
+// dataset of ours, which is replaced whole; a DIR holding anything else (the user's files) is
+// refused with RenderError before anything is written. `progress`, if given, is told of each frame.
+// Throws RenderError / SceneError / IoError with a one-line message.
 DatasetSummary render_dataset(const sim::SceneDescription& scene, const RenderSettings& settings,
-                              const std::string& out_dir);
+                              const std::string& out_dir, core::Progress* progress = nullptr);
 
 }  // namespace semsafe::render
