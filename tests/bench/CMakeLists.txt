@@ -11,7 +11,7 @@ semsafe_gtest(runner_batch_tests
   DEPS semsafe_runner
   TIMEOUT 300)
 semsafe_gtest(runner_case_pipeline_tests
-  SOURCES case_pipeline_test.cpp
+  SOURCES case_pipeline_test.cpp context_match_test.cpp
   DEPS semsafe_runner
   TIMEOUT 120)
 semsafe_gtest(episode_video_tests

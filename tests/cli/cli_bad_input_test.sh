@@ -47,6 +47,36 @@ echo '{"episode": {"log_steps": false}}' >"$tmp/no_log.json"
 expect_error video_not_mp4 ".mp4" run --steps 1 --video "$tmp/v.avi" --out "$tmp/out"
 expect_error video_without_log "--video needs the step log" run --config "$tmp/no_log.json" --video "$tmp/v.mp4" --out "$tmp/out"
 
+# Held labels and contexts: an empty label is an error, a context must be the episode's.
+expect_error empty_held_synth "--held: empty ('none' is the word" synth --held "" --objects laptop
+expect_error empty_held_run "--held: empty ('none' is the word" run --held "" --steps 1 --out "$tmp/out"
+expect_error empty_held_render "--held: empty" render --scene books --held "" --frames 1 --out "$tmp/out"
+"$semsafe" synth --held knife --objects books,table --out "$tmp/knife.json" >/dev/null 2>&1
+"$semsafe" synth --held "cup of water" --objects stove,sink --out "$tmp/kitchen.json" >/dev/null 2>&1
+"$semsafe" synth --held "cup of water" --objects books --out "$tmp/books_only.json" >/dev/null 2>&1
+expect_error context_other_held "knife.json: held: the context is for 'knife'" \
+  run --scene books --held "cup of water" --context "$tmp/knife.json" --steps 1 --out "$tmp/out"
+expect_error context_other_scene "kitchen.json: names none of the scene's objects" \
+  run --scene books --held "cup of water" --context "$tmp/kitchen.json" --steps 1 --out "$tmp/out"
+# A context that leaves out a scene object: a warned, counted conservative default, in the summary and the step log.
+if "$semsafe" run --scene books --held "cup of water" --context "$tmp/books_only.json" --steps 2 --out "$tmp/partial" \
+     >/dev/null 2>&1 && grep -q '"context_defaults": 1' "$tmp/partial/summary.json" &&
+   head -1 "$tmp/partial/steps.jsonl" | grep -q "no entry for scene object 'table'"; then passed=$((passed + 1))
+else failed=$((failed + 1)); echo "FAIL context default not reported: $(grep -A3 warnings "$tmp/partial/summary.json")"; fi
+
+# Usage errors exit 2, run errors 1; --version and --help exit 0.
+"$semsafe" run --steps -5 --out "$tmp/out" >/dev/null 2>&1; rc=$?
+if [ "$rc" -eq 2 ] && [ ! -e "$tmp/out" ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL --steps -5: rc=$rc"; fi
+"$semsafe" bench table2 --jobs 0 --out "$tmp/out" >/dev/null 2>&1; rc=$?
+if [ "$rc" -eq 2 ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL --jobs 0: rc=$rc"; fi
+"$semsafe" video --episode "$tmp/partial" --every 0 --out "$tmp/v.mp4" >/dev/null 2>"$tmp/stderr"; rc=$?
+if [ "$rc" -eq 2 ] && [ "$(wc -c <"$tmp/stderr")" -lt 200 ]; then passed=$((passed + 1))
+else failed=$((failed + 1)); echo "FAIL --every 0: rc=$rc $(cat "$tmp/stderr")"; fi
+"$semsafe" render --scene "$tmp/absent.json" --frames 1 --out "$tmp/out" >/dev/null 2>&1; rc=$?
+if [ "$rc" -eq 1 ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL run error exit: rc=$rc"; fi
+if [ "$("$semsafe" --version)" = "semsafe $(sed -n 's/^project(semsafe VERSION \([0-9.]*\).*/\1/p' "$(dirname "$0")/../../CMakeLists.txt")" ]; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL --version: $("$semsafe" --version)"; fi
+
 if "$semsafe" --help | grep -q render; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL help lists render"; fi
 
 echo "$passed passed, $failed failed"

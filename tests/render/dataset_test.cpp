@@ -75,6 +75,25 @@ TEST(Dataset, ExistingOutputIsReplacedWhole) {
   EXPECT_FALSE(fs::exists(out + "/color/000002.png"));
 }
 
+TEST(Dataset, AFolderHoldingTheUsersFilesIsRefusedAndKeepsThem) {
+  test::TempDir tmp;
+  const std::string out = tmp.path() + "/d";
+  fs::create_directories(out);
+  { std::ofstream(out + "/thesis.tex") << "mine"; }
+  EXPECT_THROW(render_dataset(sim::load_scene("books"), small(1), out), RenderError);
+  EXPECT_EQ(core::read_text_file(out + "/thesis.tex"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  { std::ofstream(tmp.path() + "/file") << "mine"; }
+  EXPECT_THROW(render_dataset(sim::load_scene("books"), small(1), tmp.path() + "/file"), RenderError);
+  EXPECT_EQ(core::read_text_file(tmp.path() + "/file"), "mine");
+}
+
+TEST(Dataset, NothingIsWrittenBesideTheFolder) {
+  test::TempDir tmp;
+  render_dataset(sim::load_scene("books"), small(1), tmp.path() + "/d");
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator()), 1);
+}
+
 TEST(Dataset, AFailedRenderLeavesNoOutputBehind) {
   test::TempDir tmp;
   auto s = small(2);
