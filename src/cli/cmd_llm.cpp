@@ -19,7 +19,28 @@ namespace {
 struct LlmFlags {
   std::string config, backend, strategy, cache_mode, cache_dir;
   int votes = 0;   // 0 = keep the configured value
+  bool allow_fallback = false;
 };
+
+// A run whose every decision is the conservative fallback got nothing from the model (server down,
+// wrong key, every answer malformed): an error unless the user accepts it with --allow-fallback.
+void check_not_all_fallback(long fallbacks, long decisions, const LlmFlags& f) {
+  if (f.allow_fallback || decisions == 0 || fallbacks < decisions) return;
+  throw std::runtime_error("every one of " + std::to_string(decisions) +
+                           " decisions is a conservative fallback: no request got a usable answer from the model "
+                           "(see the warnings above; pass --allow-fallback to accept the fallback context)");
+}
+
+// A context's decisions as the synthesiser counts them (per object: each relation and caution;
+// and the pose) and how many of them fell back (a fallback relation is listed as unsafe).
+std::pair<long, long> fallback_decisions(const context::SemanticContext& c) {
+  if (c.held.empty() || c.held == "none") return {0, 0};
+  const auto fell_back = [](context::Provenance p) { return p == context::Provenance::kFallback; };
+  long fallbacks = fell_back(c.rotation_provenance);
+  for (const auto& r : c.unsafe_relations) fallbacks += fell_back(r.provenance);
+  for (const auto& e : c.caution) fallbacks += fell_back(e.provenance);
+  return {fallbacks, static_cast<long>(c.caution.size()) * (context::kNumSpatialRelations + 1) + 1};
+}
 
 void add_llm_flags(CLI::App* cmd, LlmFlags& f, bool with_strategy) {
   cmd->add_option("--config", f.config, "LLM configuration JSON (backend, openai, cache, votes, ...)");
@@ -31,6 +52,8 @@ void add_llm_flags(CLI::App* cmd, LlmFlags& f, bool with_strategy) {
   cmd->add_option("--cache-mode", f.cache_mode, "Response cache: off, record or replay")
       ->check(CLI::IsMember({"off", "record", "replay"}));
   cmd->add_option("--cache-dir", f.cache_dir, "Response cache directory");
+  cmd->add_flag("--allow-fallback", f.allow_fallback,
+                "Accept a run in which the model answered nothing usable (every decision a conservative fallback)");
 }
 
 // stdout carries the JSON and tables these commands print; spdlog's default logger writes to
@@ -91,6 +114,8 @@ void register_synth(CLI::App& app) {
       check_held_label(opt->held);
       if (!opt->out.empty()) core::check_output_file(opt->out, opt->overwrite);
       const std::string json = llm::synth_context_json(resolve(opt->llm), {opt->held, opt->objects, opt->description});
+      const auto [fallbacks, decisions] = fallback_decisions(context::context_from_json(nlohmann::json::parse(json)));
+      check_not_all_fallback(fallbacks, decisions, opt->llm);   // before anything is written
       if (!opt->out.empty()) core::write_file_atomic(opt->out, json);
       std::fputs(json.c_str(), stdout);
       return 0;
@@ -115,6 +140,7 @@ void register_eval(CLI::App& app) {
       const llm::EvalReport r = llm::run_eval_synth(resolve(opt->llm), opt->cases, opt->out);
       print_report(r);
       if (!opt->out.empty()) std::printf("  written           %s/eval_synth.json\n", opt->out.c_str());
+      check_not_all_fallback(r.stats.fallback_decisions, r.stats.queries, opt->llm);
       return 0;
     });
   });

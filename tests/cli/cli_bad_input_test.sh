@@ -64,6 +64,21 @@ if "$semsafe" run --scene books --held "cup of water" --context "$tmp/books_only
    head -1 "$tmp/partial/steps.jsonl" | grep -q "no entry for scene object 'table'"; then passed=$((passed + 1))
 else failed=$((failed + 1)); echo "FAIL context default not reported: $(grep -A3 warnings "$tmp/partial/summary.json")"; fi
 
+# A model that answered nothing: every decision a fallback is an error unless --allow-fallback.
+# (Loopback port 9: nothing listens, every request is refused at once.)
+cat >"$tmp/dead_llm.json" <<'JSON'
+{"backend": "openai", "votes": 1, "answer_retries": 0,
+ "openai": {"base_url": "http://127.0.0.1:9/v1", "model": "m", "api_key_env": "SEMSAFE_TEST_KEY",
+            "connect_timeout_ms": 200, "request_timeout_ms": 500, "max_retries": 0, "backoff_initial_ms": 1, "backoff_max_ms": 1}}
+JSON
+SEMSAFE_TEST_KEY=k "$semsafe" synth --config "$tmp/dead_llm.json" --held "cup of water" --objects laptop \
+  --out "$tmp/dead_ctx.json" >/dev/null 2>"$tmp/stderr"; rc=$?
+if [ "$rc" -eq 1 ] && tail -1 "$tmp/stderr" | grep -q "every one of 14 decisions is a conservative fallback" &&
+   [ ! -e "$tmp/dead_ctx.json" ]; then passed=$((passed + 1))
+else failed=$((failed + 1)); echo "FAIL all-fallback synth: rc=$rc $(tail -1 "$tmp/stderr")"; fi
+if SEMSAFE_TEST_KEY=k "$semsafe" synth --config "$tmp/dead_llm.json" --held "cup of water" --objects laptop \
+     --allow-fallback >/dev/null 2>&1; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL --allow-fallback"; fi
+
 # Usage errors exit 2, run errors 1; --version and --help exit 0.
 "$semsafe" run --steps -5 --out "$tmp/out" >/dev/null 2>&1; rc=$?
 if [ "$rc" -eq 2 ] && [ ! -e "$tmp/out" ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL --steps -5: rc=$rc"; fi
