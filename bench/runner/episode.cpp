@@ -1,5 +1,6 @@
 #include "bench/runner/episode.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -112,6 +113,19 @@ std::string summary_csv(const nlohmann::json& s) {
     values += field(columns[i].second);
   }
   return header + "\n" + values + "\n";
+}
+
+// The filter's barriers that are negative at q, as {"barrier": name, "h": value}, most negative first.
+nlohmann::json barriers_below_zero(const filter::SafetyFilter& f, const Vector7d& q) {
+  std::vector<double> h;
+  f.evaluate(q, h);
+  std::vector<std::pair<double, std::string>> below;
+  for (size_t g = 0; g < h.size(); ++g)
+    if (!(h[g] >= 0.0)) below.emplace_back(h[g], f.group_names()[g]);
+  std::sort(below.begin(), below.end());
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [value, name] : below) out.push_back({{"barrier", name}, {"h", nan_as_violated(value)}});
+  return out;
 }
 
 }  // namespace
@@ -240,6 +254,11 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   const std::vector<std::string> start_violates = checker ? checker->check(q0).kinds() : std::vector<std::string>{};
   if (!start_violates.empty())
     warnings.push_back("the episode starts in violation (" + nlohmann::json(start_violates).dump() + ")");
+  // Invariance holds only from inside the safe set: a start inside the filter's own (margin-grown)
+  // envelopes is not a violation of the truth, but the filter must first push out of it. Reported.
+  const nlohmann::json start_inside = barriers_below_zero(semantic, q0);
+  if (!start_inside.empty())
+    warnings.push_back("the episode starts inside the filter's own envelopes (h < 0): " + start_inside.dump());
   semantic.capture_desired_rotation(q0);
   if (geometric) geometric->capture_desired_rotation(q0);
   const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s};
@@ -368,7 +387,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"deviation_norm", to_json(percentiles(deviation))},
             {"tcp_angular_speed", to_json(percentiles(angular_speed))},
             {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()},
-            {"pipeline", pipeline_used}, {"start_violates", start_violates},
+            {"pipeline", pipeline_used}, {"start_violates", start_violates}, {"start_inside_envelopes", start_inside},
             {"context_defaults", inputs.context_defaults}, {"warnings", warnings}};
   core::write_file_atomic(out_dir + "/summary.csv", summary_csv(s.json));
   core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");

@@ -1,5 +1,5 @@
 semsafe_gtest(runner_tests
-  SOURCES teleoperator_test.cpp episode_test.cpp
+  SOURCES teleoperator_test.cpp episode_test.cpp episode_start_test.cpp
   DEPS semsafe_runner
   TIMEOUT 300)
 semsafe_gtest(runner_violation_tests
