@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
+#include "bench/runner/ground_truth_context.h"
 #include "bench/runner/reports.h"
 #include "bench/runner/task_policies.h"
 #include "core/io.h"
@@ -254,10 +256,21 @@ bool write_fig4_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
   return true;
 }
 
+std::vector<std::string> start_problems(const EpisodeConfig& config) {
+  const auto scene = sim::load_scene(config.scene, config.seed);
+  const auto held = sim::load_held_object(config.held);
+  const std::string cases = config.cases_path.empty() ? default_cases_path() : config.cases_path;
+  GroundTruthChecker checker(scene, held, ground_truth_context(cases, config.held, scene.labels()), config.violations);
+  return checker.problems_at(keyframe_joints(scene, held, config.robot.initial_pose));
+}
+
 bool write_fig6_reports(const std::vector<EpisodeJob>& jobs, const std::string& out_dir, bool plots,
                         std::string* message) {
   if (!all_complete(jobs, out_dir, message)) return false;
   std::vector<TaskEpisode> episodes;
+  std::map<std::string, std::vector<std::string>> starts;   // the filters of a (case, seed) share a start
+  std::string unsafe_start;
+  int unsafe_starts = 0;
   for (const auto& job : jobs) {
     const std::string dir = episode_dir(out_dir, job.id);
     const std::string task = task_of(job);
@@ -269,8 +282,13 @@ bool write_fig6_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
       for (const auto& p : trace.tcp)
         reached = reached || (w.hazard && (p - w.position).norm() < job.config.teleop.waypoint_tolerance_m);
     const auto summary = nlohmann::json::parse(core::read_text_file(dir + "/summary.json"));
+    const auto& c = job.config;
+    const std::string start_key = c.scene + "|" + c.held + "|" + std::to_string(c.seed) + "|" + c.robot.initial_pose;
+    if (!starts.count(start_key)) starts[start_key] = start_problems(c);
+    const auto& problems = starts[start_key];
+    if (!problems.empty() && unsafe_starts++ == 0) unsafe_start = job.id + " in " + nlohmann::json(problems).dump();
     episodes.push_back({task, to_string(job.config.filter), object, job.config.seed, std::move(trace.series), reached,
-                        summary.at("violations")});
+                        summary.at("violations"), problems});
   }
   const auto records = fig6_records(episodes);
   write_figure(out_dir, "fig6", records, "fig6_series.json", fig6_plot_data(episodes),
@@ -282,6 +300,9 @@ bool write_fig6_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
                "h(0) when positive, else the episode's largest h; fig6.png draws h/h_ref over time.\n\n" +
                    fig6_markdown(records),
                plots, message);
+  if (unsafe_starts > 0)
+    *message += "; warning: " + std::to_string(unsafe_starts) + " episode(s) start unsafe (first: " + unsafe_start +
+                "), see fig6.md";
   return true;
 }
 

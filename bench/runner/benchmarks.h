@@ -34,6 +34,10 @@ BenchOutcome run_fig5(const BatchSpec& spec, const BenchOptions& options);     /
 // Episodes must log steps (episode "log_steps": true) and use a task policy ("task:<name>").
 BenchOutcome run_fig4(const BatchSpec& spec, const BenchOptions& options);     // fig4.json, fig4.md, fig4.png
 BenchOutcome run_kitchen(const BatchSpec& spec, const BenchOptions& options);  // fig6.json, fig6.md, fig6.png
+// What is wrong with where an episode starts (its robot's initial_pose in its scene and seed),
+// judged against the held object's true context: GroundTruthChecker::problems_at. Empty: a safe
+// start. The kitchen report warns about every episode for which it is not empty.
+std::vector<std::string> start_problems(const EpisodeConfig& config);
 // Episodes use a cyclic task policy (task:pick_place_books); no step logs needed.
 BenchOutcome run_table3(const BatchSpec& spec, const BenchOptions& options);   // table3.json, table3.md
 

@@ -359,8 +359,12 @@ nlohmann::json fig6_records(const std::vector<TaskEpisode>& episodes) {
   nlohmann::json records = nlohmann::json::array();
   for (const auto& g : group_in_order(episodes, [](const TaskEpisode& e) { return e.task + "|" + e.filter; })) {
     std::vector<double> any, sem, min_norm, min_raw;
-    int with_sem = 0, reached = 0;
+    std::vector<std::string> start_problems;
+    int with_sem = 0, reached = 0, starting_unsafe = 0;
     for (const auto* e : g) {
+      starting_unsafe += !e->start_problems.empty();
+      for (const auto& p : e->start_problems)
+        if (std::find(start_problems.begin(), start_problems.end(), p) == start_problems.end()) start_problems.push_back(p);
       any.push_back(e->violations.value("any_pct", 0.0));
       sem.push_back(e->violations.value("sem_pct", 0.0));
       with_sem += e->violations.value("sem", 0) > 0;
@@ -376,7 +380,8 @@ nlohmann::json fig6_records(const std::vector<TaskEpisode>& episodes) {
                        {"episodes_reaching_unsafe_goal", reached}, {"unsafe_goal_prevented", with_sem == 0},
                        {"min_h_norm_mean", number_or_null(min_norm, mean_of)},
                        {"min_h", min_raw.empty() ? nlohmann::json(nullptr)
-                                                 : nlohmann::json(*std::min_element(min_raw.begin(), min_raw.end()))}});
+                                                 : nlohmann::json(*std::min_element(min_raw.begin(), min_raw.end()))},
+                       {"episodes_starting_unsafe", starting_unsafe}, {"start_problems", start_problems}});
   }
   return records;
 }
@@ -397,6 +402,13 @@ std::string fig6_markdown(const nlohmann::json& records) {
                   r["min_h_norm_mean"].is_number() ? std::to_string(r["min_h_norm_mean"].get<double>()).substr(0, 6).c_str() : "—",
                   r["min_h"].is_number() ? std::to_string(r["min_h"].get<double>()).substr(0, 6).c_str() : "—");
     md += buf;
+  }
+  for (const auto& r : records) {
+    const int n = r.value("episodes_starting_unsafe", 0);
+    if (n == 0) continue;
+    md += "\n**Warning:** " + r["task"].get<std::string>() + " (" + r["filter"].get<std::string>() + "): " +
+          std::to_string(n) + " episode(s) start unsafe (" + r["start_problems"].dump() +
+          "); their first violating steps are the start's, not the filter's.\n";
   }
   return md;
 }

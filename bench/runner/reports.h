@@ -87,13 +87,16 @@ struct TaskEpisode {
   BarrierSeries series;       // min over the hazard object's semantic envelopes
   bool hazard_reached = false; // the TCP came within the waypoint tolerance of the unsafe goal
   nlohmann::json violations;  // the summary's ground-truth counts
+  std::vector<std::string> start_problems;   // GroundTruthChecker::problems_at the start; empty: safe
 };
 // h / h(0) when h(0) > 0, else h / max h (the largest positive value); 1 when there is none.
 double normaliser(const BarrierSeries& s);
 // One record per (task, filter) in first-seen order: episodes, hazard object, violation %
 // (any, sem; mean), episodes with a ground-truth semantic violation, episodes reaching the unsafe
 // goal, unsafe goal prevented (no episode with a semantic violation), min normalised h (mean
-// over episodes) and min raw h.
+// over episodes) and min raw h, and the episodes that start unsafe with what is wrong there
+// ("episodes_starting_unsafe", "start_problems": region names, C_env, ...: a warning, since their
+// first violating steps are the start's, not the filter's).
 nlohmann::json fig6_records(const std::vector<TaskEpisode>& episodes);
 std::string fig6_markdown(const nlohmann::json& records);
 // {"<task>": {"hazard_object":.., "<filter>": [{"seed":..,"t":[..],"h_norm":[..]}]}}

@@ -8,6 +8,7 @@
 
 #include "bench/runner/ground_truth_objects.h"
 #include "core/fr3_spec.h"
+#include "sim/sim_model.h"
 
 namespace semsafe::runner {
 namespace {
@@ -250,7 +251,7 @@ bool GroundTruthChecker::limits_violated(const filter::Vector7d& q) const {
   return false;
 }
 
-StepViolations GroundTruthChecker::check(const filter::Vector7d& q) {
+void GroundTruthChecker::pose_points(const filter::Vector7d& q) {
   kin_.update(q);
   spheres_.update(kin_);
   centres_.resize(spheres_.size());
@@ -261,13 +262,41 @@ StepViolations GroundTruthChecker::check(const filter::Vector7d& q) {
   for (std::size_t i = 0; i < held_points_tcp_.size(); ++i) held_world_[i] = R * held_points_tcp_[i] + p;
   sem_points_ = held_world_;
   sem_points_.push_back(p);
+}
 
+StepViolations GroundTruthChecker::check(const filter::Vector7d& q) {
+  pose_points(q);
   StepViolations v;
   v.sem = semantic_violated(sem_points_);
   v.env = environment_violated(centres_, radii_, held_world_);
   v.self = self_violated(spheres_);
   v.lim = limits_violated(q);
   return v;
+}
+
+std::vector<std::string> GroundTruthChecker::problems_at(const filter::Vector7d& q) {
+  pose_points(q);
+  std::vector<std::string> problems;
+  for (const auto& region : regions_)
+    if (std::any_of(sem_points_.begin(), sem_points_.end(),
+                    [&](const Eigen::Vector3d& x) { return region.contains(x, settings_.tolerance_m); }))
+      problems.push_back(region.name());
+  if (environment_violated(centres_, radii_, held_world_)) problems.push_back("C_env");
+  if (self_violated(spheres_)) problems.push_back("C_self");
+  if (limits_violated(q)) problems.push_back("C_lim");
+  return problems;
+}
+
+filter::Vector7d keyframe_joints(const sim::SceneDescription& scene, const sim::HeldObject& held,
+                                 const std::string& keyframe) {
+  // The episode's own model: the keyframe is read where the backend reads it.
+  const auto model = sim::SimModel::build(scene, held);
+  const int key = model->keyframe(keyframe);
+  if (key < 0) throw std::invalid_argument("robot: initial_pose: unknown keyframe '" + keyframe + "'");
+  const mjModel* m = model->model();
+  filter::Vector7d q;
+  for (int j = 0; j < 7; ++j) q[j] = m->key_qpos[key * m->nq + model->arm_qpos(j)];
+  return q;
 }
 
 void ViolationCounts::add(const StepViolations& v) {

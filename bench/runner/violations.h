@@ -99,6 +99,11 @@ class GroundTruthChecker {
                      const context::SemanticContext& truth, const ViolationSettings& settings = {});
 
   StepViolations check(const filter::Vector7d& q);
+  // What is wrong with q as an episode's start (forward invariance needs a safe one, else the
+  // escape is counted as the filter's violation): the names (TrueRegion::name) of the true unsafe
+  // regions the TCP or a held-object sample is inside, then "C_env", "C_self", "C_lim" for the other
+  // kinds check() finds. Empty: q is a safe start.
+  std::vector<std::string> problems_at(const filter::Vector7d& q);
   // The parts of check(), for a state already in kinematics (and for tests).
   bool semantic_violated(const std::vector<Eigen::Vector3d>& points_world) const;
   bool environment_violated(const std::vector<Eigen::Vector3d>& sphere_centres, const std::vector<double>& radii,
@@ -115,12 +120,18 @@ class GroundTruthChecker {
   std::vector<TrueRegion> regions_;
   std::vector<sim::Primitive> obstacles_;         // every scene part
   std::vector<Eigen::Vector3d> held_points_tcp_;
+  void pose_points(const filter::Vector7d& q);   // kin_, spheres_, centres_, held_world_, sem_points_ at q
   filter::Fr3Kinematics kin_;
   filter::RobotSpheres spheres_;
   std::vector<std::pair<int, int>> self_pairs_;
   std::vector<Eigen::Vector3d> centres_, held_world_, sem_points_;
   std::vector<double> radii_;
 };
+
+// The arm's joint positions at a keyframe of a scene's model (robot "initial_pose": where an
+// episode starts). Throws std::invalid_argument naming an unknown keyframe.
+filter::Vector7d keyframe_joints(const sim::SceneDescription& scene, const sim::HeldObject& held,
+                                 const std::string& keyframe);
 
 // Per-episode counts and percentages of violating steps.
 struct ViolationCounts {

@@ -4,11 +4,15 @@
 // filter does not, and the Fig. 6 report says so.
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <set>
+
 #include "bench/runner/benchmarks.h"
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/task_policies.h"
 #include "bench/runner/violations.h"
 #include "core/io.h"
+#include "llm/synth/evaluation.h"
 #include "robot/backend_config.h"
 #include "sim/held_object.h"
 #include "support/short_bench.h"
@@ -53,6 +57,34 @@ TEST(KitchenTaskPlans, EachUnsafeGoalLiesInTheTrueUnsafeRegionOfItsHazard) {
   }
 }
 
+// Forward invariance is judged from a safe start: every kitchen task of the benchmark's
+// configurations, with every seed they run, starts outside every true unsafe region of its held
+// object in its scene (and clear of C_env, C_self, C_lim).
+TEST(KitchenStarts, EveryTaskAndSeedOfTheBenchmarkConfigurationsStartsSafe) {
+  for (const char* file : {"kitchen.json", "quick_kitchen.json"}) {
+    const BatchSpec spec = load_batch_spec(llm::data_dir() + "/bench/configs/" + file);
+    std::set<std::string> starts;
+    for (const auto& job : expand(spec)) {
+      const auto& c = job.config;
+      if (!starts.insert(c.held + "|" + std::to_string(c.seed)).second) continue;   // the filters share a start
+      EXPECT_EQ(start_problems(c), std::vector<std::string>{}) << file << ": " << job.id;
+    }
+    EXPECT_EQ(starts.size(), spec.cases.size() * spec.seeds.size()) << file;
+    EXPECT_EQ(spec.cases.size(), std::size(kKitchenTasks)) << file;
+  }
+}
+
+// The check catches a start inside: from "ready" the spray can is over the stove's front edge.
+TEST(KitchenStarts, TheReadyPoseStartsTheStoveTaskInsideTheStovesColumn) {
+  EpisodeConfig c;
+  c.scene = "kitchen";
+  c.held = "spray can";
+  c.robot.initial_pose = "ready";
+  EXPECT_EQ(start_problems(c), std::vector<std::string>{"stove_above"});
+  c.robot.initial_pose = "kitchen_ready";
+  EXPECT_EQ(start_problems(c), std::vector<std::string>{});
+}
+
 TEST(KitchenTaskPlans, UnknownTaskIsAConfigErrorNamingIt) {
   const auto scene = sim::load_scene("kitchen", 1);
   try {
@@ -95,6 +127,22 @@ TEST(TaskPolicy, CyclicPickAndPlaceCountsEachPlacementOnce) {
   EXPECT_EQ(policy.waypoints_reached(), static_cast<std::size_t>(policy.completions()));
   EXPECT_LE(policy.waypoints_reached(), policy.waypoints_total());
   EXPECT_GE(policy.waypoints_reached() + 1, policy.waypoints_total());   // no timeouts when unobstructed
+}
+
+// A benchmark run whose task starts unsafe says so: in fig6.json, fig6.md and its message.
+TEST(KitchenReport, WarnsAboutEpisodesThatStartUnsafe) {
+  const auto bench = run_short_bench(run_kitchen, R"({"benchmark":"kitchen",
+      "cases":[{"scene":"kitchen","held":"spray can","label":"stove_spray_can",
+                "episode":{"operator":"task:stove_spray_can"}}],
+      "seeds":[1],"filters":["semantic"],"robot":{"initial_pose":"ready"},
+      "episode":{"steps":20,"log_steps":true}})",
+                                     "fig6.json");
+  ASSERT_EQ(bench->outcome.status, 0) << bench->outcome.message;
+  ASSERT_EQ(bench->report.size(), 1u);
+  EXPECT_EQ(bench->report[0]["episodes_starting_unsafe"], 1);
+  EXPECT_EQ(bench->report[0]["start_problems"], nlohmann::json::array({"stove_above"}));
+  EXPECT_NE(bench->outcome.message.find("warning: 1 episode(s) start unsafe"), std::string::npos) << bench->outcome.message;
+  EXPECT_NE(core::read_text_file(bench->dir.file("fig6.md")).find("**Warning:** stove_spray_can"), std::string::npos);
 }
 
 // The toaster task (electrical hazard) with both filters, through the benchmark path.

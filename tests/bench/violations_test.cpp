@@ -186,6 +186,23 @@ TEST(GroundTruthChecker, HeldPointsLieOnTheHeldObjectsSurfaceInTheTcpFrame) {
   EXPECT_NEAR(reach, expected, 1e-9);
 }
 
+// problems_at names what is wrong with a start: the true regions it is inside, then the other kinds.
+TEST(GroundTruthChecker, ProblemsAtNameTheRegionsAStateIsInsideAndTheOtherKinds) {
+  const auto scene = sim::load_scene("kitchen", 1);
+  const auto held = sim::load_held_object("spray can");
+  GroundTruthChecker checker(scene, held, ground_truth_context(default_cases_path(), "spray can", scene.labels()));
+  // "ready": the can's side is 7 mm over the stove's front edge (x 0.33 m).
+  const filter::Vector7d ready = keyframe_joints(scene, held, "ready");
+  EXPECT_NEAR(ready[3], -2.35619449, 1e-8);
+  EXPECT_EQ(checker.problems_at(ready), std::vector<std::string>{"stove_above"});
+  filter::Vector7d q = ready;
+  q[0] = 1.2;   // swung to the left, far from the stove's column
+  EXPECT_TRUE(checker.problems_at(q).empty());
+  q[3] = fr3::kQMax[3] + 2e-3;
+  EXPECT_EQ(checker.problems_at(q).back(), "C_lim");
+  EXPECT_THROW(keyframe_joints(scene, held, "no_such_pose"), std::invalid_argument);
+}
+
 TEST(ViolationCounts, PercentagesAreOfStepsAndKindsAreCountedSeparately) {
   ViolationCounts c;
   StepViolations sem;
