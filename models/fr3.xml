@@ -167,10 +167,11 @@
   <keyframe>
     <key name="home" qpos="0 0 0 -1.57079 0 1.57079 -0.7853 0.04 0.04" ctrl="0 0 0 -1.57079 0 1.57079 -0.7853 255"/>
     <key name="ready" qpos="0 -0.785398163 0 -2.35619449 0 1.570796327 0.785398163 0.04 0.04" ctrl="0 -0.785398163 0 -2.35619449 0 1.570796327 0.785398163 255"/>
-    <!-- The kitchen tasks' start: "ready" with the TCP drawn back from x 0.307 to 0.270 m at the same
+    <!-- The kitchen tasks' start: "ready" with the TCP drawn back from x 0.307 to 0.210 m at the same
          height (0.487 m), the hand still pointing down (joint6 = joint2 - joint4). At "ready" a held
          spray can's side reaches 7 mm over the stove's front edge (x 0.33 m), inside its true
-         "above" column, so every episode began in violation (issue 12). -->
-    <key name="kitchen_ready" qpos="0 -0.90224481 0 -2.41755712 0 1.51531231 0.785398163 0.04 0.04" ctrl="0 -0.90224481 0 -2.41755712 0 1.51531231 0.785398163 255"/>
+         "above" column, so every stove episode began in violation (issue 12); at x 0.21 m every
+         kitchen task's held object is also outside the filter's fitted envelopes (h > 0). -->
+    <key name="kitchen_ready" qpos="0 -1.09317785 0 -2.49539667 0 1.40221882 0.785398163 0.04 0.04" ctrl="0 -1.09317785 0 -2.49539667 0 1.40221882 0.785398163 255"/>
   </keyframe>
 </mujoco>

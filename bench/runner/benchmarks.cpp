@@ -303,6 +303,10 @@ bool write_fig6_reports(const std::vector<EpisodeJob>& jobs, const std::string& 
   if (unsafe_starts > 0)
     *message += "; warning: " + std::to_string(unsafe_starts) + " episode(s) start unsafe (first: " + unsafe_start +
                 "), see fig6.md";
+  int inside = 0;
+  for (const auto& r : records) inside += r["episodes_starting_inside_envelope"].get<int>();
+  if (inside > 0)
+    *message += "; warning: " + std::to_string(inside) + " episode(s) start inside their hazard's fitted envelope, see fig6.md";
   return true;
 }
 

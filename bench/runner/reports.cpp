@@ -360,9 +360,10 @@ nlohmann::json fig6_records(const std::vector<TaskEpisode>& episodes) {
   for (const auto& g : group_in_order(episodes, [](const TaskEpisode& e) { return e.task + "|" + e.filter; })) {
     std::vector<double> any, sem, min_norm, min_raw;
     std::vector<std::string> start_problems;
-    int with_sem = 0, reached = 0, starting_unsafe = 0;
+    int with_sem = 0, reached = 0, starting_unsafe = 0, starting_inside = 0;
     for (const auto* e : g) {
       starting_unsafe += !e->start_problems.empty();
+      starting_inside += !e->series.h.empty() && !(e->series.h.front() > 0);
       for (const auto& p : e->start_problems)
         if (std::find(start_problems.begin(), start_problems.end(), p) == start_problems.end()) start_problems.push_back(p);
       any.push_back(e->violations.value("any_pct", 0.0));
@@ -381,7 +382,8 @@ nlohmann::json fig6_records(const std::vector<TaskEpisode>& episodes) {
                        {"min_h_norm_mean", number_or_null(min_norm, mean_of)},
                        {"min_h", min_raw.empty() ? nlohmann::json(nullptr)
                                                  : nlohmann::json(*std::min_element(min_raw.begin(), min_raw.end()))},
-                       {"episodes_starting_unsafe", starting_unsafe}, {"start_problems", start_problems}});
+                       {"episodes_starting_unsafe", starting_unsafe}, {"start_problems", start_problems},
+                       {"episodes_starting_inside_envelope", starting_inside}});
   }
   return records;
 }
@@ -404,11 +406,13 @@ std::string fig6_markdown(const nlohmann::json& records) {
     md += buf;
   }
   for (const auto& r : records) {
-    const int n = r.value("episodes_starting_unsafe", 0);
-    if (n == 0) continue;
-    md += "\n**Warning:** " + r["task"].get<std::string>() + " (" + r["filter"].get<std::string>() + "): " +
-          std::to_string(n) + " episode(s) start unsafe (" + r["start_problems"].dump() +
-          "); their first violating steps are the start's, not the filter's.\n";
+    const std::string which = r["task"].get<std::string>() + " (" + r["filter"].get<std::string>() + "): ";
+    if (const int n = r.value("episodes_starting_unsafe", 0); n > 0)
+      md += "\n**Warning:** " + which + std::to_string(n) + " episode(s) start unsafe (" + r["start_problems"].dump() +
+            "); their first violating steps are the start's, not the filter's.\n";
+    if (const int n = r.value("episodes_starting_inside_envelope", 0); n > 0)
+      md += "\n**Warning:** " + which + std::to_string(n) + " episode(s) start inside the hazard's fitted envelope "
+            "(h(0) <= 0): the filter's first steps are an escape, and h_ref is the episode's largest h.\n";
   }
   return md;
 }

@@ -96,7 +96,8 @@ double normaliser(const BarrierSeries& s);
 // goal, unsafe goal prevented (no episode with a semantic violation), min normalised h (mean
 // over episodes) and min raw h, and the episodes that start unsafe with what is wrong there
 // ("episodes_starting_unsafe", "start_problems": region names, C_env, ...: a warning, since their
-// first violating steps are the start's, not the filter's).
+// first violating steps are the start's, not the filter's) and those that start inside the
+// hazard's fitted envelope ("episodes_starting_inside_envelope": h(0) <= 0).
 nlohmann::json fig6_records(const std::vector<TaskEpisode>& episodes);
 std::string fig6_markdown(const nlohmann::json& records);
 // {"<task>": {"hazard_object":.., "<filter>": [{"seed":..,"t":[..],"h_norm":[..]}]}}

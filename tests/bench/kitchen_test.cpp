@@ -4,6 +4,7 @@
 // filter does not, and the Fig. 6 report says so.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <iterator>
 #include <set>
 
@@ -74,6 +75,44 @@ TEST(KitchenStarts, EveryTaskAndSeedOfTheBenchmarkConfigurationsStartsSafe) {
   }
 }
 
+// The filter's own view of the same starts: one step of every task and seed of kitchen.json
+// through the benchmark; every semantic barrier (each fitted envelope, not only the hazard's) is
+// positive at the start and the report has no start warnings. (25 one-step episodes, ~15 s.)
+TEST(KitchenStarts, EveryTaskAndSeedStartsOutsideEveryFittedSemanticEnvelope) {
+  BatchSpec spec = load_batch_spec(llm::data_dir() + "/bench/configs/kitchen.json");
+  spec.filters = {FilterMode::kSemantic};
+  spec.sections["episode"]["steps"] = 1;
+  test::TempDir dir;
+  BenchOptions o;
+  o.out_dir = dir.path();
+  o.batch.jobs = 2;
+  o.batch.progress = false;
+  o.plots = false;
+  const BenchOutcome outcome = run_kitchen(spec, o);
+  ASSERT_EQ(outcome.status, 0) << outcome.message;
+  EXPECT_EQ(outcome.message.find("warning"), std::string::npos) << outcome.message;
+  const auto jobs = expand(spec);
+  ASSERT_EQ(jobs.size(), 25u);
+  for (const auto& job : jobs) {
+    std::ifstream steps(episode_dir(dir.path(), job.id) + "/steps.jsonl");
+    std::string line;
+    ASSERT_TRUE(std::getline(steps, line)) << job.id;
+    int barriers = 0;
+    const auto row = nlohmann::json::parse(line);
+    for (const auto& [key, h] : row.items()) {
+      if (key.rfind("h_sem_", 0) != 0) continue;
+      ++barriers;
+      EXPECT_TRUE(h.is_number() && h.get<double>() > 0) << job.id << ": " << key << " = " << h;
+    }
+    EXPECT_GT(barriers, 0) << job.id;
+  }
+  const auto records = nlohmann::json::parse(core::read_text_file(dir.file("fig6.json")));
+  for (const auto& r : records) {
+    EXPECT_EQ(r["episodes_starting_unsafe"], 0) << r["task"];
+    EXPECT_EQ(r["episodes_starting_inside_envelope"], 0) << r["task"];
+  }
+}
+
 // The check catches a start inside: from "ready" the spray can is over the stove's front edge.
 TEST(KitchenStarts, TheReadyPoseStartsTheStoveTaskInsideTheStovesColumn) {
   EpisodeConfig c;
@@ -141,6 +180,7 @@ TEST(KitchenReport, WarnsAboutEpisodesThatStartUnsafe) {
   ASSERT_EQ(bench->report.size(), 1u);
   EXPECT_EQ(bench->report[0]["episodes_starting_unsafe"], 1);
   EXPECT_EQ(bench->report[0]["start_problems"], nlohmann::json::array({"stove_above"}));
+  EXPECT_EQ(bench->report[0]["episodes_starting_inside_envelope"], 1);
   EXPECT_NE(bench->outcome.message.find("warning: 1 episode(s) start unsafe"), std::string::npos) << bench->outcome.message;
   EXPECT_NE(core::read_text_file(bench->dir.file("fig6.md")).find("**Warning:** stove_spray_can"), std::string::npos);
 }
