@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "bench/runner/case_pipeline.h"
@@ -77,18 +78,6 @@ void require_existing_map(const EpisodeIdentity& id, const sim::SceneDescription
     throw VideoError(map + ": the episode's map is missing (pass the cases directory it was run with)");
 }
 
-// MuJoCo's free camera from a position and a look-at point.
-render::CameraView camera_view(const Eigen::Vector3d& position, const Eigen::Vector3d& lookat) {
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
-  const Eigen::Vector3d d = lookat - position;
-  render::CameraView v;
-  v.lookat = lookat;
-  v.distance_m = d.norm();
-  v.azimuth_deg = std::atan2(d.y(), d.x()) * kDeg;
-  v.elevation_deg = std::asin(d.z() / d.norm()) * kDeg;
-  return v;
-}
-
 // A temporary .mp4 beside the target (the FFmpeg writer picks the container from the extension),
 // removed unless commit() renamed it into place.
 class TemporaryVideo {
@@ -129,7 +118,39 @@ cv::VideoWriter open_writer(const std::string& path, const std::string& target, 
   return w;
 }
 
+// The cameras chosen per scene (see default_video_camera).
+const VideoCamera kTabletopCamera{Eigen::Vector3d(2.0, -1.3, 1.45), Eigen::Vector3d(0.4, 0.0, 0.4)};
+const std::map<std::string, VideoCamera>& scene_cameras() {
+  static const std::map<std::string, VideoCamera> cameras = {
+      // The wall cabinet (x 0.7..1.0 m, z 0.75..1.15 m) stands between a front camera and the arm.
+      {"kitchen", {Eigen::Vector3d(0.55, -1.9, 1.05), Eigen::Vector3d(0.45, 0.0, 0.35)}},
+  };
+  return cameras;
+}
+
+// The options' camera, completed from the scene's default where a part is unset.
+VideoCamera chosen_camera(const VideoOptions& o, const std::string& scene_name) {
+  const VideoCamera d = default_video_camera(scene_name);
+  return {o.camera_position.value_or(d.position), o.camera_lookat.value_or(d.lookat)};
+}
+
 }  // namespace
+
+VideoCamera default_video_camera(const std::string& scene_name) {
+  const auto it = scene_cameras().find(scene_name);
+  return it != scene_cameras().end() ? it->second : kTabletopCamera;
+}
+
+render::CameraView camera_view(const Eigen::Vector3d& position, const Eigen::Vector3d& lookat) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  const Eigen::Vector3d d = lookat - position;
+  render::CameraView v;
+  v.lookat = lookat;
+  v.distance_m = d.norm();
+  v.azimuth_deg = std::atan2(d.y(), d.x()) * kDeg;
+  v.elevation_deg = std::asin(d.z() / d.norm()) * kDeg;
+  return v;
+}
 
 void check_video_options(const VideoOptions& o, const std::string& mp4_path) {
   if (o.every < 1) throw VideoError("video options: every must be at least 1");
@@ -139,7 +160,9 @@ void check_video_options(const VideoOptions& o, const std::string& mp4_path) {
                      std::to_string(o.height) + ")");
   if (!(o.fps >= 0) || !std::isfinite(o.fps)) throw VideoError("video options: fps must be positive (or 0 for real time)");
   if (!(o.h_far > 0)) throw VideoError("video options: h_far must be positive");
-  if ((o.camera_position - o.camera_lookat).norm() < 1e-3)
+  // Unset parts come from the scene's camera, which is checked by its test; a half-given camera is
+  // checked when the scene is known.
+  if (o.camera_position && o.camera_lookat && (*o.camera_position - *o.camera_lookat).norm() < 1e-3)
     throw VideoError("video options: camera position and look-at point coincide");
   if (fs::path(mp4_path).extension() != ".mp4") throw VideoError(mp4_path + ": the video file must end in .mp4");
 }
@@ -176,7 +199,10 @@ VideoSummary write_episode_video(const std::string& dir, const std::string& mp4_
   else mj_resetData(m, data.get());
 
   render::Renderer renderer(*model, o.width, o.height);
-  const render::CameraView view = camera_view(o.camera_position, o.camera_lookat);
+  const VideoCamera camera = chosen_camera(o, scene.name);
+  if ((camera.position - camera.lookat).norm() < 1e-3)
+    throw VideoError("video options: camera position and look-at point coincide (scene " + scene.name + "'s default fills the unset one)");
+  const render::CameraView view = camera_view(camera.position, camera.lookat);
   const double fps = o.fps > 0 ? o.fps : id.control_rate_hz / o.every;
   TemporaryVideo tmp(mp4_path);
   cv::VideoWriter writer = open_writer(tmp.path(), mp4_path, fps, o.width, o.height);

@@ -5,8 +5,11 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
+
+#include "render/renderer.h"
 
 namespace semsafe::runner {
 
@@ -17,16 +20,27 @@ struct VideoOptions {
   double fps = 0.0;                 // 0: real time, the episode's control rate / every
   int every = 1;                    // draw every n-th logged step (>= 1)
   int width = 960, height = 720;    // pixels; at most the model's offscreen buffer (1280 x 960)
-  // Fixed camera (world frame, m). The default looks from the front-left over the table at the
-  // arm and the objects in front of it.
-  Eigen::Vector3d camera_position = Eigen::Vector3d(2.0, -1.3, 1.45);
-  Eigen::Vector3d camera_lookat = Eigen::Vector3d(0.4, 0.0, 0.4);
+  // Fixed camera (world frame, m); unset: the episode's scene's default_video_camera.
+  std::optional<Eigen::Vector3d> camera_position;
+  std::optional<Eigen::Vector3d> camera_lookat;
   bool draw_envelopes = true;       // wireframes of the semantic envelopes
   // Where a perceived episode's map is (its cases_dir); empty: episode_dir/case, as `semsafe run`.
   std::string cases_dir;
   // Barrier value at and above which an envelope is drawn fully green; at or below 0 it is red.
   double h_far = 0.5;
 };
+
+// A camera position and the point it looks at (world frame, m).
+struct VideoCamera {
+  Eigen::Vector3d position, lookat;
+};
+// The default camera of a scene, chosen so that it sees the arm: for the tabletop scenes from the
+// front right over the table; for "kitchen" from the right of the counter and above, under the
+// wall cabinet (from the front it would hide the arm). A table here rather than a scene-file key,
+// so that scene files stay what the simulation reads. Unknown scenes get the tabletop camera.
+VideoCamera default_video_camera(const std::string& scene_name);
+// MuJoCo's free camera at `position` looking at `lookat` (they must differ).
+render::CameraView camera_view(const Eigen::Vector3d& position, const Eigen::Vector3d& lookat);
 
 struct VideoSummary {
   int frames = 0;

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,10 @@
 #include "bench/runner/episode.h"
 #include "bench/runner/episode_video.h"
 #include "bench/runner/episode_video_draw.h"
+#include "llm/synth/evaluation.h"
+#include "render/renderer.h"
+#include "sim/scene.h"
+#include "sim/sim_model.h"
 #include "support/test_data.h"
 
 namespace semsafe::runner {
@@ -185,6 +190,46 @@ TEST_F(EpisodeVideo, ViolatingStepsGetARedBorder) {
   const cv::Scalar red(0, 0, 255);
   EXPECT_GT(pixels_near(top_marked, red, mask, 60), kWidth);   // most of the top two rows
   EXPECT_LT(pixels_near(top_plain, red, mask, 60), kWidth / 4);
+}
+
+// The robot's pixels (segmentation kRobotInstance: arm, hand and held object) at a keyframe, seen
+// from the scene's default video camera.
+int robot_pixels(const sim::SceneDescription& scene, const std::string& keyframe, int width, int height) {
+  const auto model = sim::SimModel::build(scene, sim::load_held_object("cup of water"));
+  std::unique_ptr<mjData, void (*)(mjData*)> data(mj_makeData(model->model()), mj_deleteData);
+  mj_resetDataKeyframe(model->model(), data.get(), model->keyframe(keyframe));
+  mj_forward(model->model(), data.get());
+  render::Renderer renderer(*model, width, height);
+  const VideoCamera c = default_video_camera(scene.name);
+  render::RgbdFrame frame;
+  renderer.render(data.get(), camera_view(c.position, c.lookat), frame);
+  return cv::countNonZero(frame.seg == sim::kRobotInstance);
+}
+
+// The default camera of every scene sees the arm at both start poses: most of what it would see
+// of the arm with only the support (table, counter) in the scene, and a good part of the frame.
+TEST(DefaultVideoCamera, SeesTheArmInEveryScene) {
+  int scenes = 0;
+  for (const auto& f : fs::directory_iterator(llm::data_dir() + "/scenes")) {
+    if (f.path().extension() != ".json") continue;
+    ++scenes;
+    const auto scene = sim::load_scene(f.path().stem().string(), 1);
+    sim::SceneDescription bare = scene;
+    bare.objects.erase(std::remove_if(bare.objects.begin(), bare.objects.end(),
+                                      [](const sim::SceneObject& o) { return !o.is_support; }),
+                       bare.objects.end());
+    for (const char* pose : {"ready", "kitchen_ready"}) {
+      const int seen = robot_pixels(scene, pose, kWidth, kHeight), unoccluded = robot_pixels(bare, pose, kWidth, kHeight);
+      EXPECT_GT(seen, 0.8 * unoccluded) << scene.name << " at " << pose << ": " << seen << " of " << unoccluded;
+      EXPECT_GT(seen, kWidth * kHeight / 100) << scene.name << " at " << pose;
+    }
+  }
+  EXPECT_GE(scenes, 4);
+}
+
+TEST(DefaultVideoCamera, TheKitchenHasItsOwnAndUnknownScenesGetTheTabletopOne) {
+  EXPECT_NE((default_video_camera("kitchen").position - default_video_camera("books").position).norm(), 0.0);
+  EXPECT_EQ(default_video_camera("no_such_scene").position, default_video_camera("books").position);
 }
 
 // Bad input: each is one line naming the file, and no video (or temporary file) is left behind.
