@@ -69,13 +69,20 @@ TEST_F(Fr3, ArmMassMatchesTheFactsSheet) {
   EXPECT_NEAR(arm, 15.4948, 1e-3);
 }
 
-TEST_F(Fr3, HomeAndReadyKeyframesExistAndAreFreeOfContacts) {
-  for (const char* key : {"home", "ready"}) {
+TEST_F(Fr3, EveryKeyframeExistsIsFreeOfContactsAndWithinTheJointLimits) {
+  for (const char* key : {"home", "ready", "kitchen_ready"}) {
     const int k = sim->keyframe(key);
     ASSERT_GE(k, 0) << key;
     mj_resetDataKeyframe(m, d, k);
     mj_forward(m, d);
     EXPECT_EQ(d->ncon, 0) << key;
+    for (int j = 0; j < 7; ++j) {
+      const int jid = mj_name2id(m, mjOBJ_JOINT, ("joint" + std::to_string(j + 1)).c_str());
+      ASSERT_GE(jid, 0);
+      const double q = d->qpos[m->jnt_qposadr[jid]];
+      EXPECT_GT(q, m->jnt_range[2 * jid]) << key << " joint " << j + 1;
+      EXPECT_LT(q, m->jnt_range[2 * jid + 1]) << key << " joint " << j + 1;
+    }
   }
 }
 
