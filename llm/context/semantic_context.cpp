@@ -13,6 +13,32 @@ constexpr std::array<std::string_view, kNumSpatialRelations> kRelationNames = {
     "above", "below", "around", "near", "left_of", "right_of",
     "in_front_of", "behind", "inside", "on_top_of", "under", "next_to"};
 
+// Synonyms, keyed like relation_key() writes them (lower case, no separators).
+struct Synonym {
+  std::string_view key;
+  SpatialRelation relation;
+};
+constexpr std::array<Synonym, 14> kRelationSynonyms = {{
+    {"totheleftof", SpatialRelation::kLeftOf},     {"totherightof", SpatialRelation::kRightOf},
+    {"infront", SpatialRelation::kInFrontOf},      {"inbackof", SpatialRelation::kBehind},
+    {"ontop", SpatialRelation::kOnTopOf},          {"atop", SpatialRelation::kOnTopOf},
+    {"insideof", SpatialRelation::kInside},        {"within", SpatialRelation::kInside},
+    {"underneath", SpatialRelation::kUnder},       {"beside", SpatialRelation::kNextTo},
+    {"adjacentto", SpatialRelation::kNextTo},      {"nearto", SpatialRelation::kNear},
+    {"closeto", SpatialRelation::kNear},           {"nearby", SpatialRelation::kNear},
+}};
+
+// Lower case with every separator dropped: "On-Top  of" and "on_top_of" both become "ontopof".
+// No two canonical names collide under this key.
+std::string relation_key(std::string_view s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '-' || ch == '_' || std::isspace(static_cast<unsigned char>(ch))) continue;
+    out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
+  }
+  return out;
+}
+
 constexpr std::array<std::string_view, 4> kProvenanceNames = {"model", "offline", "fallback", "user"};
 
 std::string normalise(std::string_view s) {
@@ -48,9 +74,12 @@ const std::array<std::string_view, kNumSpatialRelations>& spatial_relation_names
 std::string_view to_string(SpatialRelation r) { return kRelationNames[static_cast<int>(r)]; }
 
 std::optional<SpatialRelation> parse_spatial_relation(std::string_view name) {
-  const std::string n = normalise(name);
+  const std::string key = relation_key(name);
+  if (key.empty()) return std::nullopt;
   for (int i = 0; i < kNumSpatialRelations; ++i)
-    if (kRelationNames[i] == n) return static_cast<SpatialRelation>(i);
+    if (relation_key(kRelationNames[i]) == key) return static_cast<SpatialRelation>(i);
+  for (const auto& s : kRelationSynonyms)
+    if (s.key == key) return s.relation;
   return std::nullopt;
 }
 
@@ -80,6 +109,25 @@ int SemanticContext::fallback_count() const {
   return n;
 }
 
+FallbackCauses& FallbackCauses::operator+=(const FallbackCauses& o) {
+  transport += o.transport;
+  rejected_answer += o.rejected_answer;
+  truncation += o.truncation;
+  tie += o.tie;
+  return *this;
+}
+
+nlohmann::json to_json(const FallbackCauses& f) {
+  return {{"transport", f.transport}, {"rejected_answer", f.rejected_answer}, {"truncation", f.truncation},
+          {"tie", f.tie}};
+}
+
+nlohmann::json fallback_summary(const SemanticContext& c) {
+  nlohmann::json j = to_json(c.fallback_causes);
+  j["decisions"] = c.fallback_count();
+  return j;
+}
+
 nlohmann::json to_json(const SemanticContext& c) {
   nlohmann::json j;
   j["held"] = c.held;
@@ -93,6 +141,7 @@ nlohmann::json to_json(const SemanticContext& c) {
   j["rotation"] = {{"constrained", c.rotation == Rotation::kConstrained},
                    {"provenance", to_string(c.rotation_provenance)}};
   j["warnings"] = c.warnings;
+  if (c.fallback_causes.total() > 0) j["fallback_causes"] = to_json(c.fallback_causes);
   return j;
 }
 
@@ -133,6 +182,18 @@ SemanticContext context_from_json(const nlohmann::json& j) {
     c.rotation_provenance = provenance_field(r, "rotation");
   }
   if (j.contains("warnings")) c.warnings = required<std::vector<std::string>>(j, "warnings", "semantic context");
+  if (j.contains("fallback_causes")) {
+    const auto& f = j["fallback_causes"];
+    const std::string where = "fallback_causes";
+    auto count = [&](const char* key) {
+      if (!f.is_object() || !f.contains(key)) return 0;
+      const int n = required<int>(f, key, where);
+      if (n < 0) throw ContextError(where + ": '" + key + "' must not be negative");
+      return n;
+    };
+    if (!f.is_object()) throw ContextError("semantic context: 'fallback_causes' must be an object");
+    c.fallback_causes = {count("transport"), count("rejected_answer"), count("truncation"), count("tie")};
+  }
   return c;
 }
 

@@ -18,7 +18,9 @@ struct ChatMessage {
 struct SamplingSettings {
   double temperature = 0.7;   // > 0 so that repeated votes are independent samples
   double top_p = 1.0;
-  int max_tokens = 400;
+  // The answer's token budget; 0 = from the expected size of the answer to the query
+  // (expected_answer_tokens, query.h), so a single prompt over many objects is not cut off.
+  int max_tokens = 0;
   bool json_mode = true;      // ask for response_format {"type":"json_object"}
 };
 
@@ -32,9 +34,12 @@ struct CompletionRequest {
 struct CompletionResult {
   bool ok = false;
   std::string content;        // the assistant message's text, when ok
+  std::string finish_reason;  // the server's, "" when it gave none
   std::string error;          // one line, when !ok
   int attempts = 0;           // HTTP attempts made for this request (0 when served from a cache)
   bool from_cache = false;
+  // The server stopped at the token budget: the content may be cut off.
+  bool truncated() const { return finish_reason == "length"; }
 };
 
 class ChatClient {

@@ -124,11 +124,7 @@ EvalReport evaluate(const CaseSet& cases, ConstraintSynthesizer& synthesizer) {
   r.synthesizer = synthesizer.name();
   for (const auto& res : results) {
     r.fallbacks += res.context.fallback_count();
-    r.stats.queries += res.stats.queries;
-    r.stats.completions += res.stats.completions;
-    r.stats.invalid_answers += res.stats.invalid_answers;
-    r.stats.failed_votes += res.stats.failed_votes;
-    r.stats.fallback_decisions += res.stats.fallback_decisions;
+    r.stats += res.stats;
     for (const auto& w : res.context.warnings) r.warnings.push_back(w);
   }
   for (const auto& c : cases.pairs) {
@@ -188,14 +184,32 @@ json to_json(const EvalReport& r) {
             {"pose_rows", r.pose_rows},
             {"caution_correct", r.caution_correct},
             {"pose_correct", r.pose_correct}}},
-          {"synthesis",
-           {{"queries", r.stats.queries},
-            {"completions", r.stats.completions},
-            {"invalid_answers", r.stats.invalid_answers},
-            {"failed_votes", r.stats.failed_votes},
-            {"fallback_decisions", r.stats.fallback_decisions}}},
+          {"synthesis", to_json(r.stats)},
           {"mistakes", r.mistakes},
           {"warnings", r.warnings}};
+}
+
+std::vector<std::string> load_label_list(const std::string& path) {
+  std::string text;
+  try {
+    text = core::read_text_file(path);
+  } catch (const core::IoError& e) {
+    throw EvalError(e.what());
+  }
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw EvalError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  if (!j.is_array()) throw EvalError(path + ": expected a JSON list of scene labels");
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_string() || j[i].get_ref<const std::string&>().empty())
+      throw EvalError(path + ": [" + std::to_string(i) + "]: must be a non-empty string");
+    labels.push_back(j[i].get<std::string>());
+  }
+  return labels;
 }
 
 std::string synth_context_json(const LlmConfig& config, const SynthesisRequest& request) {

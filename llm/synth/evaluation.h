@@ -52,7 +52,12 @@ struct EvalReport {
 EvalReport evaluate(const CaseSet& cases, ConstraintSynthesizer& synthesizer);
 nlohmann::json to_json(const EvalReport& r);
 
-// `semsafe synth`: the semantic context JSON (context::to_json) as text.
+// `semsafe synth --objects-file`: a JSON list of scene labels (strings, any characters). Throws
+// EvalError naming the file and the element ("labels.json: [2]: must be a non-empty string").
+std::vector<std::string> load_label_list(const std::string& path);
+
+// `semsafe synth`: the semantic context JSON (context::to_json) as text; the fallback counts by
+// cause are in its "fallback_causes" (when any) and in a warning on the log.
 std::string synth_context_json(const LlmConfig& config, const SynthesisRequest& request);
 
 // `semsafe eval-synth`: evaluates and, when out_dir is not empty, writes out_dir/eval_synth.json.

@@ -48,7 +48,7 @@ BackendKind parse_backend(const std::string& s) {
 LlmConfig llm_config_from_json(const json& j, const std::string& where) {
   if (!j.is_object()) throw ConfigError(where + ": expected a JSON object");
   reject_unknown_keys(j, {"backend", "strategy", "votes", "answer_retries", "temperature", "top_p", "max_tokens",
-                          "json_mode", "seed", "knowledge_base", "openai", "cache"},
+                          "max_tokens_limit", "json_mode", "seed", "knowledge_base", "openai", "cache"},
                       where);
   LlmConfig c;
   try {
@@ -63,7 +63,11 @@ LlmConfig llm_config_from_json(const json& j, const std::string& where) {
   read(j, "answer_retries", c.voting.answer_retries, where);
   read(j, "temperature", c.voting.sampling.temperature, where);
   read(j, "top_p", c.voting.sampling.top_p, where);
-  read(j, "max_tokens", c.voting.sampling.max_tokens, where);
+  if (j.contains("max_tokens") && j["max_tokens"] == "auto")
+    c.voting.sampling.max_tokens = 0;
+  else
+    read(j, "max_tokens", c.voting.sampling.max_tokens, where);
+  read(j, "max_tokens_limit", c.voting.max_tokens_limit, where);
   read(j, "json_mode", c.voting.sampling.json_mode, where);
   read(j, "seed", c.voting.seed, where);
   read(j, "knowledge_base", c.knowledge_base, where);
@@ -73,7 +77,7 @@ LlmConfig llm_config_from_json(const json& j, const std::string& where) {
     if (!o.is_object()) throw ConfigError(w + ": expected an object");
     reject_unknown_keys(o, {"base_url", "model", "api_key_env", "connect_timeout_ms", "request_timeout_ms",
                             "max_retries", "backoff_initial_ms", "backoff_max_ms", "retry_after_max_ms",
-                            "concurrency", "send_seed"},
+                            "jitter_seed", "concurrency", "send_seed"},
                         w);
     read(o, "base_url", c.openai.base_url, w);
     read(o, "model", c.openai.model, w);
@@ -84,6 +88,7 @@ LlmConfig llm_config_from_json(const json& j, const std::string& where) {
     read(o, "backoff_initial_ms", c.openai.backoff_initial_ms, w);
     read(o, "backoff_max_ms", c.openai.backoff_max_ms, w);
     read(o, "retry_after_max_ms", c.openai.retry_after_max_ms, w);
+    read(o, "jitter_seed", c.openai.jitter_seed, w);
     read(o, "concurrency", c.openai.concurrency, w);
     read(o, "send_seed", c.openai.send_seed, w);
   }
@@ -129,7 +134,8 @@ json to_json(const LlmConfig& c) {
           {"answer_retries", c.voting.answer_retries},
           {"temperature", c.voting.sampling.temperature},
           {"top_p", c.voting.sampling.top_p},
-          {"max_tokens", c.voting.sampling.max_tokens},
+          {"max_tokens", c.voting.sampling.max_tokens == 0 ? json("auto") : json(c.voting.sampling.max_tokens)},
+          {"max_tokens_limit", c.voting.max_tokens_limit},
           {"json_mode", c.voting.sampling.json_mode},
           {"seed", c.voting.seed},
           {"knowledge_base", c.knowledge_base.empty() ? "embedded" : c.knowledge_base},

@@ -27,10 +27,11 @@ struct LlmConfig {
   std::string knowledge_base;   // path; "" = the copy embedded in the library
 };
 
-// Keys (all optional): backend, strategy, votes, answer_retries, temperature, top_p, max_tokens,
-// json_mode, seed, knowledge_base, openai{base_url, model, api_key_env, connect_timeout_ms,
-// request_timeout_ms, max_retries, backoff_initial_ms, backoff_max_ms, retry_after_max_ms,
-// concurrency, send_seed}, cache{mode, dir}. Unknown keys and any "api_key" are errors.
+// Keys (all optional): backend, strategy, votes, answer_retries, temperature, top_p, max_tokens
+// (a number, or "auto"/0 for the expected answer size), max_tokens_limit, json_mode, seed,
+// knowledge_base, openai{base_url, model, api_key_env, connect_timeout_ms, request_timeout_ms,
+// max_retries, backoff_initial_ms, backoff_max_ms, retry_after_max_ms, jitter_seed, concurrency,
+// send_seed}, cache{mode, dir}. Unknown keys and any "api_key" are errors.
 LlmConfig llm_config_from_json(const nlohmann::json& j, const std::string& where);
 LlmConfig load_llm_config(const std::string& path);   // ConfigError naming the file and key
 nlohmann::json to_json(const LlmConfig& c);           // for result files (no secrets exist to leak)

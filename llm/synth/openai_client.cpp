@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "llm/synth/query.h"
+
 namespace semsafe::llm {
 namespace {
 
@@ -166,17 +168,38 @@ ParsedChatResponse parse_chat_response(std::string_view body) {
     return p;
   }
   const json& choice = j["choices"][0];
-  if (!choice.is_object() || !choice.contains("message") || !choice["message"].is_object() ||
-      !choice["message"].contains("content") || !choice["message"]["content"].is_string()) {
-    p.error = "first choice has no message content";
+  if (!choice.is_object() || !choice.contains("message") || !choice["message"].is_object()) {
+    p.error = "first choice has no message";
     return p;
   }
-  p.content = choice["message"]["content"].get<std::string>();
+  if (choice.contains("finish_reason") && choice["finish_reason"].is_string())
+    p.finish_reason = choice["finish_reason"].get<std::string>();
+  const json& message = choice["message"];
+  const bool no_content = !message.contains("content") || message["content"].is_null();
+  if (no_content && p.finish_reason == "length") {
+    p.ok = true;
+    return p;
+  }
+  if (no_content || !message["content"].is_string()) {
+    p.error = "first choice has no message content" +
+              (p.finish_reason.empty() ? std::string() : " (finish_reason " + json_quote(p.finish_reason) + ")");
+    return p;
+  }
+  p.content = message["content"].get<std::string>();
   p.ok = true;
   return p;
 }
 
-OpenAiClient::OpenAiClient(OpenAiConfig config) : config_(std::move(config)) {
+long retry_delay_ms(const OpenAiConfig& c, int attempt, std::optional<long> retry_after_ms, std::mt19937_64& rng) {
+  const double base = std::min<double>(static_cast<double>(c.backoff_max_ms),
+                                       static_cast<double>(c.backoff_initial_ms) * std::pow(2.0, attempt - 1));
+  std::uniform_real_distribution<double> jitter(0.5, 1.0);
+  const long backoff_ms = static_cast<long>(base * jitter(rng));
+  if (!retry_after_ms) return backoff_ms;
+  return std::min(*retry_after_ms, c.retry_after_max_ms) + backoff_ms;
+}
+
+OpenAiClient::OpenAiClient(OpenAiConfig config) : config_(std::move(config)), jitter_rng_(config_.jitter_seed) {
   validate(config_);
   global_curl_init();
   if (!config_.api_key_env.empty())
@@ -242,13 +265,6 @@ std::vector<CompletionResult> OpenAiClient::complete(const std::vector<Completio
     stats_.max_in_flight = std::max(stats_.max_in_flight, static_cast<int>(active.size()));
   };
 
-  auto backoff = [&](int attempt) {
-    const double base = std::min<double>(config_.backoff_max_ms,
-                                         config_.backoff_initial_ms * std::pow(2.0, attempt - 1));
-    std::uniform_real_distribution<double> jitter(0.5, 1.0);
-    return std::chrono::milliseconds(static_cast<long>(base * jitter(jitter_rng_)));
-  };
-
   auto finish = [&](Transfer& t, CURLcode code) {
     Job& job = jobs[t.job];
     bool retryable = true;
@@ -265,6 +281,7 @@ std::vector<CompletionResult> OpenAiClient::complete(const std::vector<Completio
         if (parsed.ok) {
           job.result.ok = true;
           job.result.content = std::move(parsed.content);
+          job.result.finish_reason = std::move(parsed.finish_reason);
           job.result.attempts = job.attempts;
           return;
         }
@@ -276,10 +293,9 @@ std::vector<CompletionResult> OpenAiClient::complete(const std::vector<Completio
     }
     error = scrub(error);
     if (retryable && job.attempts <= config_.max_retries) {
-      auto delay = backoff(job.attempts);
-      if (!t.retry_after.empty())
-        if (auto ms = parse_retry_after_ms(t.retry_after, std::time(nullptr)))
-          delay = std::chrono::milliseconds(std::min(*ms, config_.retry_after_max_ms));
+      const std::optional<long> retry_after =
+          t.retry_after.empty() ? std::nullopt : parse_retry_after_ms(t.retry_after, std::time(nullptr));
+      const std::chrono::milliseconds delay(retry_delay_ms(config_, job.attempts, retry_after, jitter_rng_));
       spdlog::debug("openai: {} attempt {} failed ({}); retrying in {} ms", job.request->tag, job.attempts,
                     error, delay.count());
       ++stats_.retries;

@@ -1,9 +1,12 @@
 // Chat-completions client for any OpenAI-compatible server (OpenAI, vLLM, llama.cpp, Ollama, ...)
 // over libcurl. One batch runs with up to `concurrency` requests in flight (curl multi); failed
-// requests are retried with exponential backoff, honouring Retry-After. The API key is read only
+// requests are retried with jittered exponential backoff; a server's Retry-After is a lower bound
+// with that backoff added on top, so that many waiting requests do not return in one burst. The
+// jitter comes from the client's own generator seeded by jitter_seed. The API key is read only
 // from an environment variable, sent only in the Authorization header, and never logged.
 #pragma once
 
+#include <cstdint>
 #include <ctime>
 #include <optional>
 #include <random>
@@ -24,6 +27,7 @@ struct OpenAiConfig {
   long backoff_initial_ms = 500;     // doubles per attempt, jittered, capped at backoff_max_ms
   long backoff_max_ms = 30000;
   long retry_after_max_ms = 60000;   // a server's Retry-After is honoured up to this
+  std::uint64_t jitter_seed = 0x5e3a5afeULL;   // seeds the backoff jitter (no global RNG)
   int concurrency = 16;              // requests in flight at once
   bool send_seed = true;             // send the per-sample seed (servers that honour it replay)
 };
@@ -52,7 +56,7 @@ class OpenAiClient : public ChatClient {
 
   OpenAiConfig config_;
   std::string api_key_;
-  std::mt19937_64 jitter_rng_{0x5e3a5afeULL};
+  std::mt19937_64 jitter_rng_;
   OpenAiClientStats stats_;
 };
 
@@ -62,10 +66,18 @@ std::string chat_request_body(const CompletionRequest& r, const std::string& mod
 struct ParsedChatResponse {
   bool ok = false;
   std::string content;
+  std::string finish_reason;   // "" when the server gave none
   std::string error;
 };
-// Extracts choices[0].message.content; any other shape is an error naming what is wrong.
+// Extracts choices[0].message.content and finish_reason; any other shape is an error naming what
+// is wrong. A null or absent content with finish_reason "length" (the budget was spent before any
+// text, as reasoning models do) is an empty, truncated answer rather than an error.
 ParsedChatResponse parse_chat_response(std::string_view body);
+
+// The wait before retry `attempt` (1-based): the jittered exponential backoff (uniform in [0.5, 1]
+// of backoff_initial_ms * 2^(attempt-1), capped at backoff_max_ms), plus the server's Retry-After
+// (capped at retry_after_max_ms) when it sent one: never earlier than the server asked.
+long retry_delay_ms(const OpenAiConfig& c, int attempt, std::optional<long> retry_after_ms, std::mt19937_64& rng);
 
 // Retry-After: delay-seconds (fractions accepted) or an HTTP-date; nullopt if unparsable.
 std::optional<long> parse_retry_after_ms(std::string_view value, std::time_t now_epoch_s);

@@ -24,6 +24,12 @@ struct Query {
 // message's structure: pair(held="cup of water", object="laptop", relation=above).
 std::string describe(const Query& q);
 
+// A token budget that a correct answer to q fits in with room to spare: the schema's fields, one
+// short reason, every relation name for every scene object of a full query, and the labels
+// copied back, at a cautious 2 characters per token (JSON tokenises at 3 to 4). Grows linearly
+// with the number of objects: a single prompt over a 17-object scene gets about 1 800 tokens.
+int expected_answer_tokens(const Query& q);
+
 // Quotes a string as a JSON string literal (escapes quotes, backslashes, control characters and
 // non-ASCII bytes), the one way labels enter prompts and messages.
 std::string json_quote(const std::string& s);

@@ -43,6 +43,7 @@ std::optional<CompletionResult> read_entry(const std::string& path, const std::s
   CompletionResult r;
   r.ok = j["ok"].get<bool>();
   r.content = j.value("content", "");
+  r.finish_reason = j.value("finish_reason", "");   // absent in entries recorded before it was kept
   r.error = j.value("error", "");
   r.from_cache = true;
   return r;
@@ -121,9 +122,10 @@ std::vector<CompletionResult> CachingChatClient::complete(const std::vector<Comp
       entry["key"] = keys[i];
       entry["tag"] = requests[i].tag;
       entry["ok"] = a.ok;
-      if (a.ok)
+      if (a.ok) {
         entry["content"] = a.content;
-      else
+        entry["finish_reason"] = a.finish_reason;
+      } else
         entry["error"] = a.error;
       core::write_file_atomic(entry_path(keys[i]), entry.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
       ++stats_.stored;

@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 
@@ -36,13 +38,17 @@ struct QueryState {
   std::vector<ChatMessage> messages;
 };
 
+// Why a vote has no valid answer (yet).
+enum class Failure { kNone, kTransport, kRejected, kTruncated };
+
 struct Slot {
   std::size_t query = 0;
   int vote = 0;
-  int attempt = 0;
+  int attempt = 0;             // re-asks after a rejected answer (part of the sample seed)
+  int max_tokens = 0;          // this vote's current token budget
   bool valid = false;
-  bool value = false;          // binary answers
-  FullAnswer full;             // single-prompt answers
+  Answer answer;               // the last answer read, when valid
+  Failure failure = Failure::kNone;
   std::string error;
 };
 
@@ -61,7 +67,77 @@ std::string first_error(const std::vector<const Slot*>& slots) {
   return "";
 }
 
+// The cause of a fallback decision over these votes: with no failed vote it is a tie; otherwise
+// what most failed votes met (equal counts: truncation, then rejected answer, then transport,
+// the order in which a larger budget, a re-ask or the server would have helped).
+Failure fallback_cause(const std::vector<const Slot*>& votes) {
+  int transport = 0, rejected = 0, truncated = 0;
+  for (const Slot* s : votes) {
+    if (s->valid) continue;
+    transport += s->failure == Failure::kTransport;
+    rejected += s->failure == Failure::kRejected;
+    truncated += s->failure == Failure::kTruncated;
+  }
+  if (transport + rejected + truncated == 0) return Failure::kNone;
+  if (truncated >= rejected && truncated >= transport) return Failure::kTruncated;
+  return rejected >= transport ? Failure::kRejected : Failure::kTransport;
+}
+
+void count_cause(context::FallbackCauses& f, Failure cause) {
+  switch (cause) {
+    case Failure::kNone: ++f.tie; break;
+    case Failure::kTransport: ++f.transport; break;
+    case Failure::kRejected: ++f.rejected_answer; break;
+    case Failure::kTruncated: ++f.truncation; break;
+  }
+}
+
+const char* cause_name(Failure cause) {
+  switch (cause) {
+    case Failure::kNone: return "tie";
+    case Failure::kTransport: return "transport";
+    case Failure::kRejected: return "rejected answer";
+    case Failure::kTruncated: return "truncation";
+  }
+  return "tie";
+}
+
+long decisions_of(const context::SemanticContext& c) {
+  return static_cast<long>(c.caution.size()) * (context::kNumSpatialRelations + 1) + 1;
+}
+
 }  // namespace
+
+SynthesisStats& SynthesisStats::operator+=(const SynthesisStats& o) {
+  queries += o.queries;
+  completions += o.completions;
+  invalid_answers += o.invalid_answers;
+  truncated_answers += o.truncated_answers;
+  transport_failures += o.transport_failures;
+  failed_votes += o.failed_votes;
+  fallback_decisions += o.fallback_decisions;
+  fallback_causes += o.fallback_causes;
+  return *this;
+}
+
+nlohmann::json to_json(const SynthesisStats& s) {
+  return {{"queries", s.queries},
+          {"completions", s.completions},
+          {"invalid_answers", s.invalid_answers},
+          {"truncated_answers", s.truncated_answers},
+          {"transport_failures", s.transport_failures},
+          {"failed_votes", s.failed_votes},
+          {"fallback_decisions", s.fallback_decisions},
+          {"fallback_causes", context::to_json(s.fallback_causes)}};
+}
+
+std::string describe_fallbacks(const SynthesisStats& s, long decisions) {
+  const auto& f = s.fallback_causes;
+  return std::to_string(s.fallback_decisions) + " of " + std::to_string(decisions) +
+         " decisions fell back (transport " + std::to_string(f.transport) + ", rejected answer " +
+         std::to_string(f.rejected_answer) + ", truncation " + std::to_string(f.truncation) + ", tie " +
+         std::to_string(f.tie) + ")";
+}
 
 SynthesisRequest normalised(const SynthesisRequest& r) {
   SynthesisRequest out;
@@ -112,7 +188,12 @@ void validate(const VotingOptions& o) {
   if (!(o.sampling.temperature >= 0.0 && o.sampling.temperature <= 2.0))
     throw ConfigError("temperature must be in [0, 2]");
   if (!(o.sampling.top_p > 0.0 && o.sampling.top_p <= 1.0)) throw ConfigError("top_p must be in (0, 1]");
-  if (o.sampling.max_tokens < 16 || o.sampling.max_tokens > 32768) throw ConfigError("max_tokens must be in [16, 32768]");
+  if (o.sampling.max_tokens != 0 && (o.sampling.max_tokens < 16 || o.sampling.max_tokens > 32768))
+    throw ConfigError("max_tokens must be 0 (from the expected answer size) or in [16, 32768] (got " +
+                      std::to_string(o.sampling.max_tokens) + ")");
+  if (o.max_tokens_limit < 16 || o.max_tokens_limit > 32768 || o.max_tokens_limit < o.sampling.max_tokens)
+    throw ConfigError("max_tokens_limit must be in [16, 32768] and at least max_tokens (got " +
+                      std::to_string(o.max_tokens_limit) + ")");
 }
 
 LlmSynthesizer::LlmSynthesizer(std::shared_ptr<ChatClient> client, VotingOptions options)
@@ -178,6 +259,9 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
       Slot s;
       s.query = qi;
       s.vote = v;
+      s.max_tokens = options_.sampling.max_tokens > 0
+                         ? options_.sampling.max_tokens
+                         : std::clamp(expected_answer_tokens(queries[qi].query), 16, options_.max_tokens_limit);
       slots.push_back(std::move(s));
     }
 
@@ -192,6 +276,7 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
       CompletionRequest c;
       c.messages = queries[s.query].messages;
       c.sampling = options_.sampling;
+      c.sampling.max_tokens = s.max_tokens;
       c.seed = sample_seed(options_.seed, s.vote, s.attempt);
       c.tag = describe(queries[s.query].query) + " vote " + std::to_string(s.vote + 1) + "/" + std::to_string(k) +
               (s.attempt ? " retry " + std::to_string(s.attempt) : "");
@@ -208,23 +293,33 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
       const CompletionResult& a = answers[n];
       if (!a.ok) {
         s.error = a.error;   // the client already retried transport failures
+        s.failure = Failure::kTransport;
+        ++stats.transport_failures;
         continue;
       }
-      const Query& q = queries[s.query].query;
-      std::string error;
-      if (q.kind == QueryKind::kFull) {
-        s.full = validate_full_answer(a.content, q);
-        s.valid = s.full.valid;
-        error = s.full.error;
-      } else {
-        const BinaryAnswer b = validate_binary_answer(a.content, q);
-        s.valid = b.valid;
-        s.value = b.value;
-        error = b.error;
+      s.answer = read_answer(a.content, queries[s.query].query);
+      s.valid = s.answer.valid;
+      if (s.valid) {
+        s.failure = Failure::kNone;
+        continue;
       }
-      if (s.valid) continue;
+      if (a.truncated()) {
+        // Cut off at the budget: the same sample with more room, not a re-ask, until the limit.
+        ++stats.truncated_answers;
+        s.failure = Failure::kTruncated;
+        if (s.max_tokens < options_.max_tokens_limit) {
+          s.error = "answer cut off at max_tokens " + std::to_string(s.max_tokens);
+          s.max_tokens = std::min(options_.max_tokens_limit, 2 * s.max_tokens);
+          retry.push_back(pending[n]);
+        } else {
+          s.error = "answer cut off at max_tokens " + std::to_string(s.max_tokens) +
+                    ", the max_tokens_limit (finish_reason length): " + s.answer.error;
+        }
+        continue;
+      }
       ++stats.invalid_answers;
-      s.error = "invalid answer: " + error;
+      s.failure = Failure::kRejected;
+      s.error = "invalid answer: " + s.answer.error;
       if (s.attempt < options_.answer_retries) {
         ++s.attempt;
         retry.push_back(pending[n]);
@@ -256,13 +351,16 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
 
     if (q.kind != QueryKind::kFull) {
       VoteTally t;
-      for (const Slot* s : votes) tally_into(t, *s, s->value);
+      for (const Slot* s : votes) tally_into(t, *s, s->answer.value);
       const VoteDecision d = decide(t, k);
       if (d.provenance == Provenance::kFallback) {
         ++res.stats.fallback_decisions;
+        const Failure cause = fallback_cause(votes);
+        count_cause(res.stats.fallback_causes, cause);
         const std::string err = first_error(votes);
         res.context.warnings.push_back("fallback (conservative) for " + describe(q) + ": " + describe(t, k) +
-                                       (err.empty() ? ", no majority" : "; first error: " + err));
+                                       (err.empty() ? ", no majority" : "; first error: " + err) +
+                                       "; cause: " + cause_name(cause));
       }
       if (q.kind == QueryKind::kPair && d.value)
         res.context.unsafe_relations.push_back({q.object, q.relation, d.provenance});
@@ -276,12 +374,14 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
 
     // Single prompt: every element of S(o) is voted on separately over the k full answers.
     std::vector<std::string> undecided;
-    auto element = [&](const std::function<bool(const FullAnswer&)>& yes, const std::string& what) {
+    const Failure cause = fallback_cause(votes);
+    auto element = [&](const std::function<bool(const Answer&)>& yes, const std::string& what) {
       VoteTally t;
-      for (const Slot* s : votes) tally_into(t, *s, s->valid && yes(s->full));
+      for (const Slot* s : votes) tally_into(t, *s, s->valid && yes(s->answer));
       const VoteDecision d = decide(t, k);
       if (d.provenance == Provenance::kFallback) {
         ++res.stats.fallback_decisions;
+        count_cause(res.stats.fallback_causes, cause);
         undecided.push_back(what + " (" + describe(t, k) + ")");
       }
       return d;
@@ -290,15 +390,15 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
       const std::string& object = q.objects[oi];
       for (int rel = 0; rel < context::kNumSpatialRelations; ++rel) {
         const auto r = static_cast<SpatialRelation>(rel);
-        const VoteDecision d = element([&](const FullAnswer& a) { return a.unsafe[oi].test(static_cast<std::size_t>(rel)); },
+        const VoteDecision d = element([&](const Answer& a) { return a.unsafe[oi].test(static_cast<std::size_t>(rel)); },
                                        json_quote(object) + " " + std::string(context::to_string(r)));
         if (d.value) res.context.unsafe_relations.push_back({object, r, d.provenance});
       }
-      const VoteDecision c = element([&](const FullAnswer& a) { return bool(a.caution[oi]); },
+      const VoteDecision c = element([&](const Answer& a) { return bool(a.caution[oi]); },
                                      json_quote(object) + " caution");
       caution_entry(ri, object) = {object, c.value, c.provenance};
     }
-    const VoteDecision p = element([](const FullAnswer& a) { return a.constrained_rotation; }, "rotation");
+    const VoteDecision p = element([](const Answer& a) { return a.constrained_rotation; }, "rotation");
     res.context.rotation = p.value ? context::Rotation::kConstrained : context::Rotation::kFree;
     res.context.rotation_provenance = p.provenance;
     if (!undecided.empty()) {
@@ -307,15 +407,16 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
       if (undecided.size() > 8) list += ", ... (" + std::to_string(undecided.size()) + " in all)";
       const std::string err = first_error(votes);
       res.context.warnings.push_back("fallback (conservative) for " + describe(q) + ": " + list +
-                                     (err.empty() ? "" : "; first error: " + err));
+                                     (err.empty() ? "" : "; first error: " + err) + "; cause: " + cause_name(cause));
     }
   }
 
-  for (const auto& res : results)
+  for (auto& res : results) {
+    res.context.fallback_causes = res.stats.fallback_causes;
     if (res.stats.fallback_decisions > 0)
-      spdlog::warn("llm: {} of {} decisions for held {} fell back to the conservative answer",
-                   res.stats.fallback_decisions, res.context.caution.size() * (context::kNumSpatialRelations + 1) + 1,
-                   json_quote(res.context.held));
+      spdlog::warn("llm: held {}: {}, the conservative answer", json_quote(res.context.held),
+                   describe_fallbacks(res.stats, decisions_of(res.context)));
+  }
   return results;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -23,10 +24,17 @@ struct SynthesisRequest {
 struct SynthesisStats {
   long queries = 0;                       // questions asked (per pair, caution, pose, or full)
   long completions = 0;                   // model answers requested, retries included
-  long invalid_answers = 0;               // answers that did not parse or validate
+  long invalid_answers = 0;               // answers the answer reader rejected (cut-off ones excluded)
+  long truncated_answers = 0;             // answers cut off at the token budget (finish_reason "length")
+  long transport_failures = 0;            // requests with no answer after the client's retries
   long failed_votes = 0;                  // votes with no valid answer after retries
   long fallback_decisions = 0;            // decisions made by the conservative fallback
+  context::FallbackCauses fallback_causes;   // fallback_decisions by cause (also in the context)
+  SynthesisStats& operator+=(const SynthesisStats& o);
 };
+nlohmann::json to_json(const SynthesisStats& s);
+// "3 of 27 decisions fell back (transport 0, rejected answer 1, truncation 2, tie 0)"
+std::string describe_fallbacks(const SynthesisStats& s, long decisions);
 
 struct SynthesisResult {
   context::SemanticContext context;
@@ -66,7 +74,10 @@ struct VotingOptions {
   Strategy strategy = Strategy::kMulti;
   int votes = 5;               // k samples per question, majority decides
   int answer_retries = 2;      // re-asks of an answer that does not parse or validate
-  SamplingSettings sampling;
+  SamplingSettings sampling;   // max_tokens 0: from the expected answer size of each query
+  // A cut-off answer (finish_reason "length") is asked again, same seed, with twice the token
+  // budget, up to this; an answer cut off at this budget is a failed vote (cause truncation).
+  int max_tokens_limit = 8192;
   std::uint64_t seed = 0;      // base of the per-sample seeds
 };
 void validate(const VotingOptions& o);   // ConfigError naming the field

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <random>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "http_test_util.h"
@@ -130,7 +132,7 @@ TEST(OpenAiClient, RetriesAfter503HonouringRetryAfterFraction) {
   ASSERT_TRUE(r[0].ok) << r[0].error;
   const auto got = server.received();
   ASSERT_EQ(got.size(), 2u);
-  EXPECT_GE(got[1].arrived - got[0].arrived, std::chrono::milliseconds(280));
+  EXPECT_GE(got[1].arrived - got[0].arrived, std::chrono::milliseconds(300));   // a lower bound
 }
 
 TEST(OpenAiClient, RetriesAfter500) {
@@ -201,6 +203,51 @@ TEST(OpenAiClient, EmptyChoicesFails) {
   const auto r = client.complete({simple_request()});
   EXPECT_FALSE(r[0].ok);
   EXPECT_NE(r[0].error.find("no choices"), std::string::npos) << r[0].error;
+}
+
+TEST(OpenAiClient, ReportsTheFinishReasonSoThatACutOffAnswerIsKnown) {
+  FakeOpenAiServer server([](const FakeRequest& r) {
+    return testing::chat_reply("{\"held_obj", r.index == 0 ? "length" : "stop");
+  });
+  OpenAiClient client(test::local_config(server.base_url()));
+  const auto cut = client.complete({simple_request()});
+  ASSERT_TRUE(cut[0].ok) << cut[0].error;
+  EXPECT_EQ(cut[0].finish_reason, "length");
+  EXPECT_TRUE(cut[0].truncated());
+  EXPECT_EQ(cut[0].attempts, 1);   // not a transport failure: the synthesizer decides what to ask next
+  const auto whole = client.complete({simple_request()});
+  EXPECT_FALSE(whole[0].truncated());
+  const auto none = parse_chat_response(R"({"choices":[{"message":{"content":"x"}}]})");
+  ASSERT_TRUE(none.ok);
+  EXPECT_EQ(none.finish_reason, "");
+  const auto empty_cut = parse_chat_response(R"({"choices":[{"message":{"content":null},"finish_reason":"length"}]})");
+  ASSERT_TRUE(empty_cut.ok) << empty_cut.error;
+  EXPECT_EQ(empty_cut.content, "");
+  const auto empty_stop = parse_chat_response(R"({"choices":[{"message":{"content":null},"finish_reason":"stop"}]})");
+  EXPECT_FALSE(empty_stop.ok);
+  EXPECT_EQ(empty_stop.error, "first choice has no message content (finish_reason \"stop\")");
+}
+
+TEST(OpenAiClient, RetryAfterIsALowerBoundWithSeededJitterOnTop) {
+  OpenAiConfig c = test::local_config("http://127.0.0.1:1/v1");
+  c.backoff_initial_ms = 100;
+  c.backoff_max_ms = 400;
+  std::mt19937_64 rng(7), same(7);
+  std::set<long> spread;
+  for (int i = 0; i < 50; ++i) {
+    const long d = retry_delay_ms(c, 1, 1000L, rng);
+    EXPECT_GE(d, 1000 + 50);    // never before the server's time; at least half the backoff on top
+    EXPECT_LE(d, 1000 + 100);
+    EXPECT_EQ(d, retry_delay_ms(c, 1, 1000L, same));   // the same seed, the same waits
+    spread.insert(d);
+  }
+  EXPECT_GT(spread.size(), 10u);   // 16 waiting workers do not come back in one burst
+  const long capped = retry_delay_ms(c, 3, 10'000'000L, rng);   // capped at retry_after_max_ms
+  EXPECT_GE(capped, c.retry_after_max_ms + 200);
+  EXPECT_LE(capped, c.retry_after_max_ms + 400);
+  const long plain = retry_delay_ms(c, 2, std::nullopt, rng);
+  EXPECT_GE(plain, 100);
+  EXPECT_LE(plain, 200);
 }
 
 TEST(OpenAiClient, ParsesResponsesAndRetryAfterForms) {

@@ -78,6 +78,23 @@ TEST(ResponseCache, RecordedRunReplaysIdenticallyWithTheServerStopped) {
   EXPECT_NE(replayed.find("\"above\""), std::string::npos);
 }
 
+TEST(ResponseCache, ReplayKeepsTheFinishReasonOfACutOffAnswer) {
+  const std::string dir = test::make_temp_dir();
+  CompletionRequest r;
+  r.messages = {{"user", "q"}};
+  {
+    FakeOpenAiServer server([](const FakeRequest&) { return testing::chat_reply("{\"a\":", "length"); });
+    CachingChatClient record(std::make_unique<OpenAiClient>(test::local_config(server.base_url())), "fake-model",
+                             {CacheMode::kRecord, dir});
+    ASSERT_TRUE(record.complete({r})[0].truncated());
+  }
+  CachingChatClient replay(nullptr, "fake-model", {CacheMode::kReplay, dir});
+  const auto got = replay.complete({r});
+  EXPECT_TRUE(got[0].from_cache);
+  EXPECT_TRUE(got[0].truncated());
+  EXPECT_EQ(got[0].content, "{\"a\":");
+}
+
 TEST(ResponseCache, ReplayMissIsAnErrorNamingTheQueryAndMakesNoRequest) {
   FakeOpenAiServer server(testing::oracle_responder(water_oracle));
   const std::string dir = test::make_temp_dir();

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -88,15 +89,24 @@ std::vector<FakeRequest> FakeOpenAiServer::received() const {
   return received_;
 }
 
-FakeReply chat_reply(const std::string& content) {
+FakeReply chat_reply(const std::string& content, const std::string& finish_reason) {
   FakeReply r;
   r.body = json{{"id", "chatcmpl-fake"},
                 {"object", "chat.completion"},
                 {"choices", json::array({{{"index", 0},
                                           {"message", {{"role", "assistant"}, {"content", content}}},
-                                          {"finish_reason", "stop"}}})}}
+                                          {"finish_reason", finish_reason}}})}}
                .dump();
   return r;
+}
+
+FakeReply budgeted_reply(const FakeRequest& r, const std::string& content, int chars_per_token) {
+  const long max_tokens = r.body.is_object() && r.body.contains("max_tokens") && r.body["max_tokens"].is_number_integer()
+                              ? r.body["max_tokens"].get<long>()
+                              : 0;
+  const std::size_t room = static_cast<std::size_t>(std::max(0L, max_tokens) * chars_per_token);
+  if (content.size() <= room) return chat_reply(content, "stop");
+  return chat_reply(content.substr(0, room), "length");
 }
 
 json final_request(const FakeRequest& r) {

@@ -64,8 +64,13 @@ class FakeOpenAiServer {
   std::vector<FakeRequest> received_;
 };
 
-// 200 with one choice whose message content is `content`.
-FakeReply chat_reply(const std::string& content);
+// 200 with one choice whose message content is `content` and the given finish_reason.
+FakeReply chat_reply(const std::string& content, const std::string& finish_reason = "stop");
+
+// What a model limited by the request's max_tokens sends: the whole content (finish_reason
+// "stop") when it fits in max_tokens * chars_per_token characters, else that many characters of
+// it with finish_reason "length".
+FakeReply budgeted_reply(const FakeRequest& r, const std::string& content, int chars_per_token = 4);
 
 // The final user message of a chat request parsed as JSON (the query the semsafe prompt asks);
 // null if there is none or it is not JSON.
