@@ -64,26 +64,40 @@ void print_report(const llm::EvalReport& r) {
               r.true_positives + r.false_negatives);
   std::printf("  caution_accuracy  %.3f  (%ld of %ld pair rows)\n", r.caution_accuracy, r.caution_correct, r.pair_rows);
   std::printf("  pose_accuracy     %.3f  (%ld of %ld pose rows)\n", r.pose_accuracy, r.pose_correct, r.pose_rows);
-  std::printf("  fallbacks         %ld\n", r.fallbacks);
+  const auto& f = r.stats.fallback_causes;
+  std::printf("  fallbacks         %ld  (transport %d, rejected answer %d, truncation %d, tie %d)\n", r.fallbacks,
+              f.transport, f.rejected_answer, f.truncation, f.tie);
+  std::printf("  answers           %ld asked, %ld rejected, %ld cut off, %ld without a reply\n", r.stats.completions,
+              r.stats.invalid_answers, r.stats.truncated_answers, r.stats.transport_failures);
   if (!r.warnings.empty()) std::printf("  warnings          %zu (see the JSON output)\n", r.warnings.size());
 }
 
 void register_synth(CLI::App& app) {
   struct Options {
     LlmFlags llm;
-    std::string held, description, out;
-    std::vector<std::string> objects;
+    std::string held, description, out, objects_file;
+    std::vector<std::string> objects, object;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("synth", "Synthesise the semantic context S(o) for a held object in a scene");
   cmd->add_option("--held", opt->held, "Held object, e.g. \"cup of water\" (\"none\" for empty-handed)")->required();
   cmd->add_option("--objects", opt->objects, "Scene labels, comma-separated")->delimiter(',');
+  cmd->add_option("--object", opt->object, "One scene label, any characters (repeatable; after --objects)")
+      ->take_all()
+      ->allow_extra_args(false);
+  cmd->add_option("--objects-file", opt->objects_file, "JSON file with a list of scene labels (after --object)");
   cmd->add_option("--scene-description", opt->description, "Free-text description of the scene");
   cmd->add_option("--out", opt->out, "Also write the context JSON to this file");
   add_llm_flags(cmd, opt->llm, true);
   cmd->callback([opt] {
     run_guarded("synth", [opt] {
-      const std::string json = llm::synth_context_json(resolve(opt->llm), {opt->held, opt->objects, opt->description});
+      std::vector<std::string> labels = opt->objects;
+      labels.insert(labels.end(), opt->object.begin(), opt->object.end());
+      if (!opt->objects_file.empty()) {
+        const auto listed = llm::load_label_list(opt->objects_file);
+        labels.insert(labels.end(), listed.begin(), listed.end());
+      }
+      const std::string json = llm::synth_context_json(resolve(opt->llm), {opt->held, labels, opt->description});
       if (!opt->out.empty()) core::write_file_atomic(opt->out, json);
       std::fputs(json.c_str(), stdout);
       return 0;
