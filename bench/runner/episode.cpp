@@ -367,7 +367,9 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"deviation_norm", to_json(percentiles(deviation))},
             {"tcp_angular_speed", to_json(percentiles(angular_speed))},
             {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()},
-            {"pipeline", pipeline_used}, {"start_violates", start_violates}, {"warnings", warnings}};
+            {"pipeline", pipeline_used}, {"start_violates", start_violates}, {"warnings", warnings},
+            // the context's conservative fallback decisions, by cause (llm/context/semantic_context.h)
+            {"context_fallbacks", context::fallback_summary(context)}};
   core::write_file_atomic(out_dir + "/summary.csv", summary_csv(s.json));
   core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/config.json", to_json(config).dump(2) + "\n");
