@@ -43,7 +43,8 @@ std::optional<CompletionResult> read_entry(const std::string& path, const std::s
   CompletionResult r;
   r.ok = j["ok"].get<bool>();
   r.content = j.value("content", "");
-  r.finish_reason = j.value("finish_reason", "");   // absent in entries recorded before it was kept
+  // Absent in entries recorded before it was kept; those read as complete answers.
+  if (j.contains("finish_reason") && j["finish_reason"].is_string()) r.finish_reason = j["finish_reason"].get<std::string>();
   r.error = j.value("error", "");
   r.from_cache = true;
   return r;

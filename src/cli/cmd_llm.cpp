@@ -67,8 +67,9 @@ void print_report(const llm::EvalReport& r) {
   const auto& f = r.stats.fallback_causes;
   std::printf("  fallbacks         %ld  (transport %d, rejected answer %d, truncation %d, tie %d)\n", r.fallbacks,
               f.transport, f.rejected_answer, f.truncation, f.tie);
-  std::printf("  answers           %ld asked, %ld rejected, %ld cut off, %ld without a reply\n", r.stats.completions,
-              r.stats.invalid_answers, r.stats.truncated_answers, r.stats.transport_failures);
+  if (r.stats.completions > 0)   // a model was asked (not the offline reasoner)
+    std::printf("  answers           %ld asked, %ld rejected, %ld cut off, %ld without a reply\n", r.stats.completions,
+                r.stats.invalid_answers, r.stats.truncated_answers, r.stats.transport_failures);
   if (!r.warnings.empty()) std::printf("  warnings          %zu (see the JSON output)\n", r.warnings.size());
 }
 

@@ -4,12 +4,15 @@
 // (two objects, cut off beyond the token budget, no choices), which falls back and says why.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "http_test_util.h"
+#include "llm/synth/evaluation.h"
 #include "llm/synth/synthesizer.h"
+#include "llm_test_util.h"
 
 namespace semsafe::llm {
 namespace {
@@ -295,6 +298,60 @@ TEST(AnswerTranscripts, ATieIsCountedAsATieAndTheCountsTravelInTheContextFile) {
   EXPECT_NE(describe_fallbacks(r.stats, decisions_total).find("27 of 27 decisions fell back (transport 0, rejected "
                                                              "answer 0, truncation 0, tie 27)"),
             std::string::npos);
+}
+
+// The repository's dataset answered by an oracle that knows its ground truth, in clean and in
+// wrapped form (prose, one-line fence, renamed relations) and with too small a token budget:
+// the scores and the fallbacks are those of clean answers. Prints the figures it measures.
+TEST(AnswerTranscripts, TheDatasetScoresTheSameWithAnswersInEveryForm) {
+  const CaseSet cases = load_cases(test::repo_file("llm/data/constraints.jsonl"));
+  auto truth = std::make_shared<std::map<std::pair<std::string, std::string>, const PairCase*>>();
+  auto poses = std::make_shared<std::map<std::string, bool>>();
+  for (const auto& c : cases.pairs) (*truth)[{c.held, c.object}] = &c;
+  for (const auto& p : cases.poses) (*poses)[p.held] = p.constrained;
+  const testing::Oracle knows = [truth, poses](const std::string& held, const std::string& object,
+                                               const std::string& what) {
+    if (what == "rotation") return poses->count(held) ? poses->at(held) : false;
+    const auto it = truth->find({held, object});
+    if (it == truth->end()) return false;
+    if (what == "caution") return it->second->caution;
+    return it->second->unsafe.test(static_cast<std::size_t>(*context::parse_spatial_relation(what)));
+  };
+  const Form wrapped = [](const std::string& c) {
+    return "Here is the JSON you asked for: ```json " + with_renamed_relations(c) + "``` Hope it helps {:-)}";
+  };
+  struct Run {
+    const char* name;
+    Strategy strategy;
+    Form form;
+    int max_tokens;
+  };
+  const Form bare = [](const std::string& c) { return c; };
+  const std::vector<Run> runs = {{"multi clean", Strategy::kMulti, bare, 0},
+                                 {"multi wrapped", Strategy::kMulti, wrapped, 0},
+                                 {"single clean", Strategy::kSingle, bare, 0},
+                                 {"single wrapped", Strategy::kSingle, wrapped, 0},
+                                 {"single wrapped, 16-token start", Strategy::kSingle, wrapped, 16}};
+  for (const auto& run : runs) {
+    FakeOpenAiServer server([&run, knows](const FakeRequest& r) {
+      return testing::budgeted_reply(r, run.form(testing::oracle_answer(testing::final_request(r), knows)), 3);
+    });
+    VotingOptions o = options(run.strategy);
+    o.votes = 1;
+    o.sampling.max_tokens = run.max_tokens;
+    LlmSynthesizer s(std::make_shared<OpenAiClient>(test::local_config(server.base_url())), o);
+    const EvalReport r = evaluate(cases, s);
+    std::printf("  %-32s precision %.3f recall %.3f caution %.3f pose %.3f fallbacks %ld (%ld answers, %ld cut off)\n",
+                run.name, r.precision, r.recall, r.caution_accuracy, r.pose_accuracy, r.fallbacks, r.stats.completions,
+                r.stats.truncated_answers);
+    EXPECT_EQ(r.precision, 1.0) << run.name;
+    EXPECT_EQ(r.recall, 1.0) << run.name;
+    EXPECT_EQ(r.caution_accuracy, 1.0) << run.name;
+    EXPECT_EQ(r.pose_accuracy, 1.0) << run.name;
+    EXPECT_EQ(r.fallbacks, 0) << run.name;
+    EXPECT_EQ(r.stats.invalid_answers, 0) << run.name;
+    EXPECT_EQ(r.stats.truncated_answers > 0, run.max_tokens > 0) << run.name;
+  }
 }
 
 }  // namespace

@@ -36,6 +36,28 @@ TEST(LlmConfig, ReadsOpenAiAndCacheSections) {
   EXPECT_EQ(c.cache.dir, "/tmp/c");
 }
 
+TEST(LlmConfig, TokenBudgetIsAutomaticUnlessSetAndBoundedByItsLimit) {
+  const LlmConfig d = llm_config_from_json(json::object(), "t");
+  EXPECT_EQ(d.voting.sampling.max_tokens, 0);   // from the expected answer size
+  EXPECT_EQ(to_json(d)["max_tokens"], "auto");
+  EXPECT_EQ(d.voting.max_tokens_limit, 8192);
+  const LlmConfig c = llm_config_from_json(
+      json::parse(R"({"max_tokens": 300, "max_tokens_limit": 1200, "openai": {"jitter_seed": 9}})"), "t");
+  EXPECT_EQ(c.voting.sampling.max_tokens, 300);
+  EXPECT_EQ(c.voting.max_tokens_limit, 1200);
+  EXPECT_EQ(c.openai.jitter_seed, 9u);
+  EXPECT_EQ(llm_config_from_json(json::parse(R"({"max_tokens": "auto"})"), "t").voting.sampling.max_tokens, 0);
+  for (const char* doc : {R"({"max_tokens": 8})", R"({"max_tokens": 500, "max_tokens_limit": 400})",
+                          R"({"max_tokens_limit": 8})"}) {
+    try {
+      (void)llm_config_from_json(json::parse(doc), "cfg.json");
+      ADD_FAILURE() << doc;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("cfg.json: max_tokens"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(LlmConfig, RefusesAnApiKeyInTheFile) {
   for (const char* doc : {R"({"api_key": "sk-x"})", R"({"openai": {"api_key": "sk-x"}})"}) {
     try {
