@@ -11,6 +11,9 @@ using nlohmann::json;
 constexpr std::size_t kMaxReasonChars = 1000;
 constexpr std::size_t kMaxQuotedChars = 60;   // of answer text quoted in an error
 constexpr std::size_t kMaxParserMessageChars = 160;
+// Each unclosed prose brace costs a scan to the end of the text; bounding their number keeps
+// the reader linear in the text's length on any input.
+constexpr int kMaxStrayBraces = 32;
 
 constexpr std::size_t npos = std::string_view::npos;
 
@@ -238,6 +241,7 @@ LocatedObject locate_answer_object(std::string_view text) {
   json first;
   std::string first_invalid;
   std::size_t cut_at = npos;
+  int stray_braces = 0;
   for (std::size_t i = text.find('{'); i != npos; i = text.find('{', i)) {
     const std::size_t end = balanced_end(text, i);
     if (end == npos) {
@@ -245,16 +249,24 @@ LocatedObject locate_answer_object(std::string_view text) {
         cut_at = i;
         break;
       }
+      if (++stray_braces > kMaxStrayBraces) {
+        out.error = "answer has more than " + std::to_string(kMaxStrayBraces) + " unclosed braces";
+        return out;
+      }
       ++i;   // a stray brace of the prose
       continue;
     }
-    try {
-      json j = json::parse(text.substr(i, end - i));
+    const std::string_view span = text.substr(i, end - i);
+    json j = json::parse(span, nullptr, false);   // no exception per prose span: a hostile text has many
+    if (!j.is_discarded()) {
       if (offsets.empty()) first = std::move(j);
       offsets.push_back(i);
-    } catch (const json::exception& e) {   // parse_error, or out_of_range for a number overflow
-      if (first_invalid.empty())
+    } else if (first_invalid.empty()) {
+      try {
+        (void)json::parse(span);   // again, for the parser's message
+      } catch (const json::exception& e) {   // parse_error, or out_of_range for a number overflow
         first_invalid = "the braced text at offset " + std::to_string(i) + " is not valid JSON (" + parser_message(e) + ")";
+      }
     }
     i = end;
   }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <chrono>
 
 #include "llm/synth/answer_schema.h"
 
@@ -114,6 +115,17 @@ TEST(AnswerSchema, BracesInsideStringsAndProseBracesDoNotConfuseTheReader) {
   ASSERT_TRUE(located.found) << located.error;
   EXPECT_EQ(located.object["a"], "\"}");
   EXPECT_EQ(located.offset, 2u);
+}
+
+TEST(AnswerSchema, HostileTextIsReadInLinearTime) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto braces = locate_answer_object(std::string(1 << 20, '{'));
+  EXPECT_FALSE(braces.found);
+  EXPECT_EQ(braces.error, "answer has more than 32 unclosed braces");
+  std::string many_spans;
+  for (int i = 0; i < 100000; ++i) many_spans += "{x} ";
+  EXPECT_NE(locate_answer_object(many_spans).error.find("not valid JSON"), std::string::npos);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
 }
 
 TEST(AnswerSchema, RejectsTwoObjectsNamingTheirOffsets) {
