@@ -296,7 +296,9 @@ TEST(OpenAiClient, NeverLogsOrReturnsTheApiKeyEvenWhenTheServerEchoesIt) {
   OpenAiClient client(c);
   const auto r = client.complete({simple_request(), simple_request()});
   ASSERT_FALSE(r[0].ok);
-  EXPECT_NE(r[0].error.find("HTTP 401"), std::string::npos);
+  ASSERT_FALSE(r[1].ok);
+  // Either request may arrive first (and get the 401): the two travel concurrently.
+  EXPECT_NE((r[0].error + r[1].error).find("HTTP 401"), std::string::npos) << r[0].error << " / " << r[1].error;
   for (const auto& res : r) EXPECT_EQ(res.error.find(test::kFakeApiKey), std::string::npos) << res.error;
   EXPECT_FALSE(logs.text().empty());
   EXPECT_EQ(logs.text().find(test::kFakeApiKey), std::string::npos) << logs.text();
