@@ -263,7 +263,8 @@ LocatedObject locate_answer_object(std::string_view text) {
       offsets.push_back(i);
     } else if (first_invalid.empty()) {
       try {
-        (void)json::parse(span);   // again, for the parser's message
+        const json again = json::parse(span);   // again, for the parser's message (it throws)
+        (void)again;
       } catch (const json::exception& e) {   // parse_error, or out_of_range for a number overflow
         first_invalid = "the braced text at offset " + std::to_string(i) + " is not valid JSON (" + parser_message(e) + ")";
       }

@@ -46,6 +46,7 @@ struct Slot {
   int vote = 0;
   int attempt = 0;             // re-asks after a rejected answer (part of the sample seed)
   int max_tokens = 0;          // this vote's current token budget
+  bool budget_raised = false;  // asked again after a cut-off answer
   bool valid = false;
   Answer answer;               // the last answer read, when valid
   Failure failure = Failure::kNone;
@@ -279,7 +280,8 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
       c.sampling.max_tokens = s.max_tokens;
       c.seed = sample_seed(options_.seed, s.vote, s.attempt);
       c.tag = describe(queries[s.query].query) + " vote " + std::to_string(s.vote + 1) + "/" + std::to_string(k) +
-              (s.attempt ? " retry " + std::to_string(s.attempt) : "");
+              (s.attempt ? " retry " + std::to_string(s.attempt) : "") +
+              (s.budget_raised ? " max_tokens " + std::to_string(s.max_tokens) : "");
       batch.push_back(std::move(c));
     }
     const std::vector<CompletionResult> answers = client_->complete(batch);
@@ -310,6 +312,7 @@ std::vector<SynthesisResult> LlmSynthesizer::synthesize_all(const std::vector<Sy
         if (s.max_tokens < options_.max_tokens_limit) {
           s.error = "answer cut off at max_tokens " + std::to_string(s.max_tokens);
           s.max_tokens = std::min(options_.max_tokens_limit, 2 * s.max_tokens);
+          s.budget_raised = true;
           retry.push_back(pending[n]);
         } else {
           s.error = "answer cut off at max_tokens " + std::to_string(s.max_tokens) +
