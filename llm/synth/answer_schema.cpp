@@ -62,6 +62,7 @@ std::string parser_message(const json::exception& e) {
 }
 
 std::string type_name_of(const json& j) {
+  if (j.is_object()) return "a JSON object";
   if (j.is_array()) return "a JSON array";
   if (j.is_string()) return "a JSON string";
   if (j.is_number()) return "a JSON number";
@@ -117,7 +118,7 @@ bool check_names(const json& j, const char* key, const std::string& expected, st
 
 bool get_bool(const json& j, const char* key, const std::string& where, bool& out, std::string& error) {
   if (!j[key].is_boolean()) {
-    error = "field '" + where + key + "' is " + (j[key].is_object() ? "a JSON object" : type_name_of(j[key])) +
+    error = "field '" + where + key + "' is " + type_name_of(j[key]) +
             ", not a boolean";
     return false;
   }
@@ -127,7 +128,7 @@ bool get_bool(const json& j, const char* key, const std::string& where, bool& ou
 
 bool read_relation(const json& r, const std::string& where, context::SpatialRelation& out, std::string& error) {
   if (!r.is_string()) {
-    error = "field '" + where + "' is " + (r.is_object() ? "a JSON object" : type_name_of(r)) +
+    error = "field '" + where + "' is " + type_name_of(r) +
             ", not a relation name";
     return false;
   }
@@ -195,7 +196,7 @@ bool read_full_entry(const json& entry, std::size_t n, const Query& q, std::vect
   const json& relations = entry["unsafe_relations"];
   if (!relations.is_array()) {
     a.error = "field '" + where + "unsafe_relations' is " +
-              (relations.is_object() ? "a JSON object" : type_name_of(relations)) + ", not an array";
+              type_name_of(relations) + ", not an array";
     return false;
   }
   for (std::size_t r = 0; r < relations.size(); ++r) {
@@ -216,8 +217,7 @@ bool read_full(const json& j, const Query& q, Answer& a) {
     return false;
   const json& objects = j["objects"];
   if (!objects.is_array()) {
-    a.error = "field 'objects' is " + (objects.is_object() ? std::string("a JSON object") : type_name_of(objects)) +
-              ", not an array";
+    a.error = "field 'objects' is " + type_name_of(objects) + ", not an array";
     return false;
   }
   a.unsafe.assign(q.objects.size(), {});

@@ -174,6 +174,9 @@ TEST(AnswerSchema, RejectionsNameTheFieldPath) {
   const auto c = validate_binary_answer(R"({"scene_object":"laptop","relation":"above","unsafe":true,"confidence":0.9})",
                                         pair_query());
   EXPECT_EQ(c.error, "answer has unexpected field \"confidence\"");
+  const auto d = validate_binary_answer(R"({"scene_object":{"name":"laptop"},"relation":"above","unsafe":true})",
+                                        pair_query());
+  EXPECT_EQ(d.error, "field 'scene_object' is a JSON object, not a string");
 }
 
 TEST(AnswerSchema, PoseAnswerMustNameTheHeldObject) {
