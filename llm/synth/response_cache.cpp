@@ -43,6 +43,8 @@ std::optional<CompletionResult> read_entry(const std::string& path, const std::s
   CompletionResult r;
   r.ok = j["ok"].get<bool>();
   r.content = j.value("content", "");
+  // Absent in entries recorded before it was kept; those read as complete answers.
+  if (j.contains("finish_reason") && j["finish_reason"].is_string()) r.finish_reason = j["finish_reason"].get<std::string>();
   r.error = j.value("error", "");
   r.from_cache = true;
   return r;
@@ -121,9 +123,10 @@ std::vector<CompletionResult> CachingChatClient::complete(const std::vector<Comp
       entry["key"] = keys[i];
       entry["tag"] = requests[i].tag;
       entry["ok"] = a.ok;
-      if (a.ok)
+      if (a.ok) {
         entry["content"] = a.content;
-      else
+        entry["finish_reason"] = a.finish_reason;
+      } else
         entry["error"] = a.error;
       core::write_file_atomic(entry_path(keys[i]), entry.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
       ++stats_.stored;
