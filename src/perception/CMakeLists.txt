@@ -14,6 +14,7 @@ semsafe_library(semsafe_perception
     object_map.cpp
     superquadric_fit.cpp
     superquadric_residual.cpp
+    free_space.cpp
     part_split.cpp
     map_envelopes.cpp
     map_io.cpp

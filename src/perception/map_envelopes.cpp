@@ -87,7 +87,7 @@ void fit_map_envelopes(MapResult& map, const EnvelopeOptions& options) {
     try {
       // A string hanging from this object may reach down to whatever lies beneath it.
       const FloorBelow floor = [&columns, index](const Eigen::Vector3d& p) { return columns.floor_below(p, index); };
-      env = fit_object_envelope(pts, options.margin_m, options.split, options.fit, floor);
+      env = fit_object_envelope(pts, options.margin_m, options.split, options.fit, floor, o.viewpoints);
     } catch (const std::exception& e) {
       use_bounding_fallback(map, o, pts, options.margin_m, std::string("superquadric fit failed (") + e.what() + ")");
       continue;

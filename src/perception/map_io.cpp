@@ -111,6 +111,8 @@ void save_map(const MapResult& map, const std::string& dir, const json& extra) {
     const std::string cloud_rel = cloud_file_name(o.id);
     write_pcd((fs::path(dir) / cloud_rel).string(), o.cloud);
     const AxisBox b = bounds(o.cloud);
+    json viewpoints = json::array();
+    for (const auto& v : o.viewpoints) viewpoints.push_back(vec_json(v));
     json envelope = json::array();
     for (const auto& sq : o.envelope) envelope.push_back(superquadric_to_json(sq));
     objects.push_back({{"id", o.id},
@@ -124,6 +126,7 @@ void save_map(const MapResult& map, const std::string& dir, const json& extra) {
                        {"centroid", vec_json(centroid(o.cloud))},
                        {"bbox_min", vec_json(b.min.cast<double>())},
                        {"bbox_max", vec_json(b.max.cast<double>())},
+                       {"viewpoints", viewpoints},
                        {"envelope", envelope},
                        {"envelope_fit", envelope_stats_json(o.envelope_stats)}});
   }
@@ -169,6 +172,12 @@ MapResult load_map(const std::string& dir) {
     if (o.cloud.size() != field<size_t>(j, "points", where))
       throw MapIoError(where + ": cloud has " + std::to_string(o.cloud.size()) + " points, map.json says " +
                        std::to_string(field<size_t>(j, "points", where)));
+    // Maps written before viewpoints were recorded have none: their splits go by shape alone.
+    if (j.contains("viewpoints")) {
+      const auto& views = j["viewpoints"];
+      if (!views.is_array()) throw MapIoError(where + ": \"viewpoints\" must be an array");
+      for (size_t k = 0; k < views.size(); ++k) o.viewpoints.push_back(vec_from(views[k], where + " viewpoints " + std::to_string(k)));
+    }
     const auto env = field<json>(j, "envelope", where);
     if (!env.is_array()) throw MapIoError(where + ": \"envelope\" must be an array");
     for (size_t k = 0; k < env.size(); ++k)

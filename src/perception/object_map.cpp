@@ -17,6 +17,7 @@ struct Track {
   VoxelGrid grid;
   std::map<std::string, double> votes;
   std::set<int> frames;
+  std::map<int, Eigen::Vector3d> cameras;   // by frame index: centre of the camera, world, m
   int detections = 0;
   explicit Track(float voxel) : grid(voxel) {}
 };
@@ -172,6 +173,7 @@ void MapBuilder::add_frame(const RgbdFrame& frame, const CameraIntrinsics& k, co
     t.grid.add(obs.points);
     if (obs.known_label) t.votes[obs.label] += obs.confidence;
     t.frames.insert(frame.index);
+    t.cameras.emplace(frame.index, frame.T_world_cam.translation());
     ++t.detections;
   }
   ++s.frames;
@@ -208,6 +210,7 @@ MapResult MapBuilder::finish() const {
         a.grid.merge(b.grid);
         for (const auto& [label, v] : b.votes) a.votes[label] += v;
         a.frames.insert(b.frames.begin(), b.frames.end());
+        a.cameras.insert(b.cameras.begin(), b.cameras.end());
         a.detections += b.detections;
         tracks.erase(tracks.begin() + static_cast<long>(j));
         merged = true;
@@ -222,6 +225,7 @@ MapResult MapBuilder::finish() const {
     o.confidence = t.votes.empty() ? 0.0 : t.votes.at(o.label) / static_cast<double>(t.detections);
     o.supporting_frames = static_cast<int>(t.frames.size());
     o.detections = t.detections;
+    for (const auto& [frame, camera] : t.cameras) o.viewpoints.push_back(camera);
     o.cloud = remove_statistical_outliers(t.grid.centroids(), cfg.outlier_k, cfg.outlier_std_mul, cfg.outlier_radius_m);
     if (o.supporting_frames < cfg.min_supporting_frames) {
       DroppedObject d;

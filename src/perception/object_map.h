@@ -54,6 +54,9 @@ struct MapObject {
   int supporting_frames = 0;             // distinct frames with a detection
   int detections = 0;                    // segments fused (>= supporting_frames)
   Cloud cloud;                           // fused voxel centroids, world frame, m
+  // Camera centres (world, m) of the frames with a detection, in frame order: the split of the
+  // envelope into parts gives up only space these cameras saw empty (part_split.h).
+  std::vector<Eigen::Vector3d> viewpoints;
   geometry::SuperquadricUnion envelope;  // filled by fit_map_envelopes (empty until then)
   EnvelopeStats envelope_stats;
 };

@@ -84,11 +84,76 @@ struct ScatterSums {
 
 double box_volume(const AxisBounds& box, size_t n) { return n < 2 ? 0.0 : (box.hi() - box.lo()).prod(); }
 
+// A box along the columns of `axes`, as AxisBounds spans it.
+struct OrientedBox {
+  Eigen::Matrix3d axes;
+  Eigen::Vector3d lo, hi;
+  OrientedBox(const Eigen::Matrix3d& a, const AxisBounds& b) : axes(a), lo(b.lo()), hi(b.hi()) {}
+  bool contains(const Eigen::Vector3d& x) const {
+    const Eigen::Vector3d q = axes.transpose() * x;
+    return (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all();
+  }
+};
+
+Eigen::Matrix3d principal_frame(const PointList& points) {
+  return points.size() < 2 ? Eigen::Matrix3d::Identity()
+                           : Eigen::Matrix3d(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(moments_of(points).scatter).eigenvectors());
+}
+
+OrientedBox principal_box(const PointList& points) {
+  const Eigen::Matrix3d R = principal_frame(points);
+  AxisBounds box(R);
+  for (const auto& p : points) box.add(p);
+  return {R, box};
+}
+
+// Share of the space a split gives up that `seen` saw empty: lattice points inside a 32-sided hull
+// of the cloud (its box along the world axes, their diagonals and its principal axes) and outside
+// every part's box. 1 when the split gives up (almost) nothing.
+double seen_empty_share(const PointList& pts, const std::vector<OrientedBox>& parts, const SeenThrough& seen) {
+  std::vector<Eigen::Vector3d> dirs;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k)
+        if (i > 0 || (i == 0 && (j > 0 || (j == 0 && k > 0)))) dirs.push_back(Eigen::Vector3d(i, j, k).normalized());
+  const Eigen::Matrix3d P = principal_frame(pts);
+  for (int c = 0; c < 3; ++c) dirs.push_back(P.col(c));
+  std::vector<double> lo(dirs.size(), 1e300), hi(dirs.size(), -1e300);
+  for (const auto& p : pts)
+    for (size_t d = 0; d < dirs.size(); ++d) {
+      const double s = dirs[d].dot(p);
+      lo[d] = std::min(lo[d], s), hi[d] = std::max(hi[d], s);
+    }
+  Eigen::Vector3d box_lo = Eigen::Vector3d::Constant(1e300), box_hi = Eigen::Vector3d::Constant(-1e300);
+  for (const auto& p : pts) box_lo = box_lo.cwiseMin(p), box_hi = box_hi.cwiseMax(p);
+  constexpr int kLattice = 12;   // per axis: the share is compared with 0.5, not measured finely
+  int given_up = 0, empty = 0;
+  for (int i = 0; i < kLattice; ++i)
+    for (int j = 0; j < kLattice; ++j)
+      for (int k = 0; k < kLattice; ++k) {
+        const Eigen::Vector3d f((i + 0.5) / kLattice, (j + 0.5) / kLattice, (k + 0.5) / kLattice);
+        const Eigen::Vector3d x = box_lo + (box_hi - box_lo).cwiseProduct(f);
+        bool in_hull = true;
+        for (size_t d = 0; d < dirs.size() && in_hull; ++d) {
+          const double s = dirs[d].dot(x);
+          in_hull = s >= lo[d] && s <= hi[d];
+        }
+        if (!in_hull || std::any_of(parts.begin(), parts.end(), [&x](const OrientedBox& b) { return b.contains(x); }))
+          continue;
+        ++given_up;
+        empty += seen.seen_empty(x) ? 1 : 0;
+      }
+  constexpr int kNothing = 8;   // fewer lattice points given up: the split carves (almost) nothing
+  return given_up < kNothing ? 1.0 : static_cast<double>(empty) / given_up;
+}
+
 // `owned`, when not null, is `pts` itself and may be reordered and moved from: the slab part is
 // then compacted in place (no fresh copy of a 73k-point table top; new pages are costly here).
 // Nothing is copied before the split is accepted.
+// `seen`, when not null, holds the free-space evidence of the whole object (see
+// PartSplitOptions::min_seen_empty_share).
 bool try_split(const PointList& pts, PointList* owned, const PartSplitOptions& o, std::uint64_t seed,
-               std::vector<PointList>& out) {
+               const SeenThrough* seen, std::vector<PointList>& out) {
   bool found = false;
   const Plane plane = fit_plane_ransac(pts, o.plane_threshold_m, o.ransac_iterations, seed, found);
   if (!found) return false;
@@ -153,7 +218,8 @@ bool try_split(const PointList& pts, PointList* owned, const PartSplitOptions& o
     for (const auto& p : *crumb) slab_sums.add(p);
   // One pass for both principal-axes boxes.
   AxisBounds whole_box(whole_sums.n < 2 ? Eigen::Matrix3d::Identity() : whole_sums.axes());
-  AxisBounds slab_part_box(slab_sums.n < 2 ? Eigen::Matrix3d::Identity() : slab_sums.axes());
+  const Eigen::Matrix3d slab_axes = slab_sums.n < 2 ? Eigen::Matrix3d::Identity() : slab_sums.axes();
+  AxisBounds slab_part_box(slab_axes);
   for (const auto& p : pts) {
     whole_box.add(p);
     if (in_slab_part(p)) slab_part_box.add(p);
@@ -164,6 +230,11 @@ bool try_split(const PointList& pts, PointList* owned, const PartSplitOptions& o
   double sum = box_volume(slab_part_box, slab_sums.n);
   for (const auto& part : others) sum += principal_box_volume(part);
   if (!(whole > 0.0) || sum > o.max_volume_ratio * whole) return false;
+  if (seen && seen->has_cameras()) {
+    std::vector<OrientedBox> part_boxes{OrientedBox(slab_axes, slab_part_box)};
+    for (const auto& part : others) part_boxes.push_back(principal_box(part));
+    if (seen_empty_share(pts, part_boxes, *seen) < o.min_seen_empty_share) return false;
+  }
   PointList slab;
   if (owned) {
     size_t kept = 0;
@@ -186,10 +257,11 @@ bool try_split(const PointList& pts, PointList* owned, const PartSplitOptions& o
 // as in try_split (the caller's points are borrowed, the pieces of a split are owned).
 template <class Leaf>
 void split_recursive(const PointList& pts, PointList* owned, const PartSplitOptions& o, std::uint64_t seed, int depth,
-                     Leaf& leaf) {
+                     const SeenThrough* seen, Leaf& leaf) {
   std::vector<PointList> parts;
-  if (depth < o.max_depth && try_split(pts, owned, o, seed, parts)) {
-    for (size_t i = 0; i < parts.size(); ++i) split_recursive(parts[i], &parts[i], o, seed * 31 + i + 1, depth + 1, leaf);
+  if (depth < o.max_depth && try_split(pts, owned, o, seed, seen, parts)) {
+    for (size_t i = 0; i < parts.size(); ++i)
+      split_recursive(parts[i], &parts[i], o, seed * 31 + i + 1, depth + 1, seen, leaf);
     return;
   }
   leaf(pts, owned);
@@ -424,7 +496,9 @@ PointList with_extended_free_end(const SlenderTail& tail, double extension_m, do
   return out;
 }
 
-std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options) {
+std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options, const Viewpoints& cameras) {
+  // Rays are blocked and ended by the whole object's surface, not by the piece being split.
+  const SeenThrough seen(points, cameras);
   PointList body;
   std::vector<SlenderTail> tails = cut_slender_tails(points, options, body);
   std::vector<PointList> parts;
@@ -432,14 +506,15 @@ std::vector<PointList> split_into_parts(const PointList& points, const PartSplit
     if (movable) parts.push_back(std::move(*movable));
     else parts.push_back(part);
   };
-  if (tails.empty()) split_recursive(points, nullptr, options, options.seed, 0, keep);
-  else split_recursive(body, &body, options, options.seed, 0, keep);
+  if (tails.empty()) split_recursive(points, nullptr, options, options.seed, 0, &seen, keep);
+  else split_recursive(body, &body, options, options.seed, 0, &seen, keep);
   for (auto& t : tails) parts.push_back(std::move(t.points));
   return parts;
 }
 
 ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, const PartSplitOptions& split,
-                                   const SuperquadricFitOptions& fit, const FloorBelow& floor_below) {
+                                   const SuperquadricFitOptions& fit, const FloorBelow& floor_below,
+                                   const Viewpoints& cameras) {
   if (points.size() < 4)
     throw std::invalid_argument("object envelope: needs at least 4 points, got " + std::to_string(points.size()));
   ObjectEnvelope env;
@@ -453,8 +528,9 @@ ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, con
   // Parts are fitted as they come out of the split, which copies nothing it does not cut off.
   PointList body;
   const std::vector<SlenderTail> tails = cut_slender_tails(points, split, body);
-  if (tails.empty()) split_recursive(points, nullptr, split, split.seed, 0, fit_part);
-  else split_recursive(body, &body, split, split.seed, 0, fit_part);
+  const SeenThrough seen(points, cameras);
+  if (tails.empty()) split_recursive(points, nullptr, split, split.seed, 0, &seen, fit_part);
+  else split_recursive(body, &body, split, split.seed, 0, &seen, fit_part);
   for (const auto& t : tails)
     fit_part(with_extended_free_end(t, split.slender_end_extension_m, split.slender_slice_m, floor_below), nullptr);
   return env;

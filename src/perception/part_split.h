@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geometry/superquadric.h"
+#include "perception/free_space.h"
 #include "perception/superquadric_fit.h"
 
 namespace semsafe::perception {
@@ -29,6 +30,11 @@ struct PartSplitOptions {
   // A split is kept only if the parts' principal-axes boxes fill at most this share of the whole
   // cloud's box: an L-shape collapses to two slabs, a box or a cylinder does not.
   double max_volume_ratio = 0.6;
+  // With the cameras that saw the object: a split is kept only if at least this share of the space
+  // it gives up (inside the cloud's hull, outside every part's box) was seen empty (free_space.h).
+  // A box seen from a few sides is a shell of faces with the shape of a split, but its inside was
+  // never seen through and may be solid. Without cameras the shape alone decides.
+  double min_seen_empty_share = 0.5;
   int max_parts = 8;                  // per split
   int max_depth = 2;                  // splits of splits
   // Slender tails (a balloon's string): along the world z axis or a principal axis, a run of slices
@@ -85,8 +91,10 @@ PointList with_extended_free_end(const SlenderTail& tail, double extension_m, do
                                  const FloorBelow& floor_below = {});
 
 // Parts of the cloud (every input point in exactly one part); a single part when no split helps.
-// Slender tails are split off first, then the rest is split by planes.
-std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options = {});
+// Slender tails are split off first, then the rest is split by planes. `cameras`: the centres of the
+// cameras that saw the object (MapObject::viewpoints), for the free-space check of each split.
+std::vector<PointList> split_into_parts(const PointList& points, const PartSplitOptions& options = {},
+                                        const Viewpoints& cameras = {});
 
 struct ObjectEnvelope {
   geometry::SuperquadricUnion parts;     // each encloses its part's points, inflated by the margin
@@ -98,6 +106,7 @@ struct ObjectEnvelope {
 // split_into_parts, then one conservative Ceres fit per part (a slender tail's with its free end
 // extended, see PartSplitOptions). Throws std::invalid_argument for fewer than 4 points.
 ObjectEnvelope fit_object_envelope(const PointList& points, double margin_m, const PartSplitOptions& split = {},
-                                   const SuperquadricFitOptions& fit = {}, const FloorBelow& floor_below = {});
+                                   const SuperquadricFitOptions& fit = {}, const FloorBelow& floor_below = {},
+                                   const Viewpoints& cameras = {});
 
 }  // namespace semsafe::perception
