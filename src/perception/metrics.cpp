@@ -72,6 +72,7 @@ MapMetrics evaluate_map(const MapResult& map, const std::vector<TruthObject>& tr
     om.name = truth_obj.name;
     om.label = truth_obj.label;
     om.is_support = truth_obj.is_support;
+    om.buried_surface_samples = truth_obj.buried_surface_samples;
     if (map_of_truth[t] < 0) {
       out.missed.push_back(truth_obj.name);
       out.objects.push_back(om);
@@ -118,7 +119,8 @@ nlohmann::json metrics_to_json(const MapMetrics& metrics) {
       j.update({{"map_id", o.map_id}, {"map_label", o.map_label}, {"map_confidence", o.map_confidence},
                 {"supporting_frames", o.supporting_frames}, {"label_correct", o.label_correct},
                 {"match_fraction", o.match_fraction}, {"centroid_error_m", o.centroid_error_m},
-                {"coverage", o.coverage}, {"tightness", o.tightness}, {"envelope_parts", o.envelope_parts},
+                {"coverage", o.coverage}, {"buried_surface_samples", o.buried_surface_samples},
+                {"tightness", o.tightness}, {"envelope_parts", o.envelope_parts},
                 {"growth_factor", o.growth_factor}});
     } else if (!o.is_support) {
       min_coverage = 0.0;

@@ -1,6 +1,11 @@
 #include "perception/scene_truth.h"
 
+#include <algorithm>
+
 namespace semsafe::perception {
+namespace {
+constexpr double kBuriedDepth_m = 0.001;   // deeper than rounding: the sample is inside, not on, the other
+}  // namespace
 
 std::vector<TruthObject> truth_from_scene(const sim::SceneDescription& scene, double surface_spacing_m) {
   std::vector<TruthObject> truth;
@@ -20,7 +25,13 @@ std::vector<TruthObject> truth_from_scene(const sim::SceneDescription& scene, do
       total += part.volume();
     }
     t.centroid = total > 0 ? Eigen::Vector3d(sum / total) : o.pose.translation();
-    t.surface = o.sample_surface(surface_spacing_m);
+    for (const Eigen::Vector3d& x : o.sample_surface(surface_spacing_m)) {
+      const bool buried = std::any_of(scene.objects.begin(), scene.objects.end(), [&](const sim::SceneObject& other) {
+        return &other != &o && other.distance(x) < -kBuriedDepth_m;
+      });
+      if (buried) ++t.buried_surface_samples;
+      else t.surface.push_back(x);
+    }
     truth.push_back(std::move(t));
   }
   return truth;

@@ -9,7 +9,9 @@
 namespace semsafe::perception {
 
 // One TruthObject per scene object; the scene must outlive the result (contains/distance refer to it).
-// surface_spacing_m sets the density of the coverage samples.
+// surface_spacing_m sets the density of the coverage samples. Samples more than 1 mm inside
+// another object (a cutting board lying across a stove's corner) are left out and counted: no camera
+// sees them and no arm reaches them, and the other object's envelope is what encloses them.
 std::vector<TruthObject> truth_from_scene(const sim::SceneDescription& scene, double surface_spacing_m = 0.005);
 
 }  // namespace semsafe::perception
