@@ -23,7 +23,7 @@ struct TruthObject {
   double volume_m3 = 0.0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();         // volume-weighted
   std::vector<Eigen::Vector3d> surface;                       // samples for coverage
-  size_t buried_surface_samples = 0;   // left out of `surface`: inside another object (see scene_truth.h)
+  size_t buried_surface_samples = 0;   // left out of `surface`: on or in another object (see scene_truth.h)
 };
 
 struct MetricsOptions {
@@ -45,7 +45,7 @@ struct ObjectMetrics {
   double match_fraction = 0.0;      // of the map object's points near this object
   double centroid_error_m = 0.0;    // envelope centroid (volume-weighted) vs true centroid
   double coverage = 0.0;            // share of true surface samples inside the envelope
-  size_t buried_surface_samples = 0;  // of the true surface, inside another object: not counted
+  size_t buried_surface_samples = 0;  // of the true surface, on or in another object: not counted
   double tightness = 0.0;           // envelope volume / true volume
   int envelope_parts = 0;
   double growth_factor = 1.0;

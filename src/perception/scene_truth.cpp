@@ -4,7 +4,7 @@
 
 namespace semsafe::perception {
 namespace {
-constexpr double kBuriedDepth_m = 0.001;   // deeper than rounding: the sample is inside, not on, the other
+constexpr double kContact_m = 0.0005;   // closer to another object than rounding: on it or inside it
 }  // namespace
 
 std::vector<TruthObject> truth_from_scene(const sim::SceneDescription& scene, double surface_spacing_m) {
@@ -27,7 +27,7 @@ std::vector<TruthObject> truth_from_scene(const sim::SceneDescription& scene, do
     t.centroid = total > 0 ? Eigen::Vector3d(sum / total) : o.pose.translation();
     for (const Eigen::Vector3d& x : o.sample_surface(surface_spacing_m)) {
       const bool buried = std::any_of(scene.objects.begin(), scene.objects.end(), [&](const sim::SceneObject& other) {
-        return &other != &o && other.distance(x) < -kBuriedDepth_m;
+        return &other != &o && !other.is_support && other.distance(x) <= kContact_m;
       });
       if (buried) ++t.buried_surface_samples;
       else t.surface.push_back(x);
