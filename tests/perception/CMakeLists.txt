@@ -22,4 +22,9 @@ if(TARGET semsafe_perception_sim AND TARGET semsafe_perception_scan)
     SOURCES rendered_scene_test.cpp scene_scan_test.cpp
     DEPS semsafe_perception_sim semsafe_perception_scan semsafe_render
     TIMEOUT 120)
+  # Every scene at 30, 60, 100 and 200 frames (16 cases, a few to about twenty seconds each).
+  semsafe_gtest(perception_frame_count_tests
+    SOURCES frame_count_coverage_test.cpp
+    DEPS semsafe_perception_sim semsafe_perception_scan semsafe_render
+    TIMEOUT 120)
 endif()
