@@ -6,6 +6,7 @@ semsafe_gtest(perception_tests
   SOURCES
     superquadric_fit_test.cpp
     part_split_test.cpp
+    free_space_test.cpp
     map_envelopes_test.cpp
     point_cloud_test.cpp
     object_map_test.cpp

@@ -10,6 +10,7 @@
 
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "perception/scene_scan.h"
 #include "perception/scene_truth.h"
@@ -34,6 +35,24 @@ TEST_P(CoverageOverFrameCounts, EveryObjectBesideTheSupportIsCoveredCompletely) 
     ASSERT_TRUE(m.found) << name << " at " << frames << " frames: " << m.name << " not in the map";
     EXPECT_DOUBLE_EQ(m.coverage, 1.0) << name << " at " << frames << " frames: " << m.name << " ("
                                       << m.envelope_parts << " envelope parts, tightness " << m.tightness << ")";
+  }
+}
+
+// The coverage samples leave out what lies on or inside another object, and only that: the kitchen's
+// cutting board lies across the stove's corner, the paper towel roll stands on the counter.
+TEST(CoverageTruth, SurfaceOnOrInsideAnotherObjectIsLeftOutAndCounted) {
+  const sim::SceneDescription scene = sim::load_scene("kitchen", 0);
+  const std::vector<TruthObject> truth = truth_from_scene(scene);
+  const sim::SceneObject* board = scene.find("cutting_board");
+  ASSERT_NE(board, nullptr);
+  for (const TruthObject& t : truth) {
+    if (t.name == "stove") {
+      EXPECT_GT(t.buried_surface_samples, 0u);
+      for (const auto& x : t.surface) ASSERT_GT(board->distance(x), 0.0) << x.transpose();
+    } else if (t.name == "paper_towel" || t.name == "cabinet") {
+      EXPECT_EQ(t.buried_surface_samples, 0u) << t.name;
+      EXPECT_EQ(t.surface.size(), scene.find(t.name)->sample_surface(0.005).size()) << t.name;
+    }
   }
 }
 

@@ -46,6 +46,8 @@ TEST(MapIo, RoundTripPreservesObjectsCloudsEnvelopesAndWarnings) {
     EXPECT_EQ(a.label, b.label);
     EXPECT_EQ(a.label_votes, b.label_votes);
     EXPECT_EQ(a.supporting_frames, b.supporting_frames);
+    EXPECT_EQ(a.viewpoints.size(), static_cast<size_t>(a.supporting_frames));   // one camera per frame
+    EXPECT_EQ(a.viewpoints, b.viewpoints);
     ASSERT_EQ(a.cloud.size(), b.cloud.size());
     for (size_t p = 0; p < a.cloud.size(); ++p) ASSERT_EQ(a.cloud[p], b.cloud[p]);   // bit-exact floats
     ASSERT_EQ(a.envelope.size(), b.envelope.size());
