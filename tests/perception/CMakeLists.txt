@@ -6,6 +6,7 @@ semsafe_gtest(perception_tests
   SOURCES
     superquadric_fit_test.cpp
     part_split_test.cpp
+    free_space_test.cpp
     map_envelopes_test.cpp
     point_cloud_test.cpp
     object_map_test.cpp
@@ -20,6 +21,11 @@ semsafe_gtest(perception_tests
 if(TARGET semsafe_perception_sim AND TARGET semsafe_perception_scan)
   semsafe_gtest(perception_render_tests
     SOURCES rendered_scene_test.cpp scene_scan_test.cpp
+    DEPS semsafe_perception_sim semsafe_perception_scan semsafe_render
+    TIMEOUT 120)
+  # Every scene at 30, 60, 100 and 200 frames (16 cases, a few to about twenty seconds each).
+  semsafe_gtest(perception_frame_count_tests
+    SOURCES frame_count_coverage_test.cpp
     DEPS semsafe_perception_sim semsafe_perception_scan semsafe_render
     TIMEOUT 120)
 endif()
