@@ -188,7 +188,8 @@ std::vector<envelopes::ObjectPoints> case_objects(const sim::SceneDescription& s
       if (warnings) warnings->push_back("map " + dir + ": object " + obj.name + " has fewer than 4 points; no envelope");
       continue;
     }
-    for (auto& part : perception::split_into_parts(cloud)) {
+    // The cameras' positions let the split keep a box seen from some sides whole (part_split.h).
+    for (auto& part : perception::split_into_parts(cloud, {}, o.viewpoints)) {
       if (part.size() < 4) continue;   // too small to fit alone: still covered by the bounding part below
       obj.parts.push_back(std::move(part));
     }
