@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/key_check.h"
+
 namespace semsafe::filter {
 namespace {
 
@@ -30,7 +32,8 @@ ClassK class_k_from(const json& j, const std::string& key, ClassK k) {
     } else if (field == "weight") {
       k.weight = number(v, "weight");
     } else {
-      throw SettingsError("filter settings: unknown key " + key + "." + field);
+      throw SettingsError("filter settings: unknown key " + key + "." + core::one_line(field, 60) +
+                          core::did_you_mean(field, {"shape", "gamma", "weight"}));
     }
   }
   return k;
@@ -69,6 +72,11 @@ void FilterSettings::validate() const {
 }
 
 FilterSettings filter_settings_from_json(const json& j) {
+  static const std::vector<std::string_view> kKeys = {
+      "dt_s", "alpha_sem", "alpha_env", "alpha_self", "alpha_lim", "caution_weight", "w_rot_constrained",
+      "joint_margin_rad", "velocity_scale", "env_activation_m", "self_activation_m", "slack_linear_sem",
+      "slack_quadratic_sem", "slack_linear_env", "slack_quadratic_env", "held_points_semantic", "qp_max_iterations",
+      "sampling_corrections"};
   if (!j.is_object()) throw SettingsError("filter settings: expected a JSON object");
   FilterSettings s;
   for (const auto& [key, value] : j.items()) {
@@ -104,7 +112,7 @@ FilterSettings filter_settings_from_json(const json& j) {
       if (!value.is_number_integer()) throw SettingsError("filter settings: sampling_corrections must be an integer");
       s.sampling_corrections = value.get<int>();
     }
-    else throw SettingsError("filter settings: unknown key " + key);
+    else throw SettingsError("filter settings: unknown key " + core::one_line(key, 60) + core::did_you_mean(key, kKeys));
   }
   s.validate();
   return s;

@@ -1,7 +1,7 @@
 # src/: core utilities, geometry, simulation, rendering, robot backends, envelopes and perception,
 # in data-flow order. Areas with their own CMakeLists.txt are added when present.
 semsafe_library(semsafe_core
-  SOURCES core/io.cpp core/fr3_spec.cpp core/hash.cpp
+  SOURCES core/io.cpp core/fr3_spec.cpp core/hash.cpp core/key_check.cpp
   DEPS nlohmann_json::nlohmann_json)
 
 # Shared geometry: superquadrics (used by perception and by the filter).

@@ -8,6 +8,7 @@
 #include "bench/runner/ground_truth_objects.h"
 #include "core/hash.h"
 #include "core/io.h"
+#include "core/key_check.h"
 #include "envelopes/bounding_fitter.h"
 #include "envelopes/tightest_fitter.h"
 #include "llm/synth/evaluation.h"
@@ -42,7 +43,7 @@ EnvelopeSource parse_envelope_source(const std::string& s, const std::string& wh
   if (s == "ground_truth") return EnvelopeSource::kGroundTruth;
   if (s == "perception") return EnvelopeSource::kPerception;
   if (s == "map") return EnvelopeSource::kMap;
-  throw robot::ConfigError(where + ": envelopes: unknown source '" + s + "' (ground_truth, perception, map)");
+  throw robot::ConfigError(where + ": envelopes: unknown source '" + core::one_line(s, 40) + "' (ground_truth, perception, map)");
 }
 const char* to_string(EnvelopeSource s) {
   switch (s) {
@@ -55,7 +56,7 @@ const char* to_string(EnvelopeSource s) {
 ContextSource parse_context_source(const std::string& s, const std::string& where) {
   if (s == "ground_truth") return ContextSource::kGroundTruth;
   if (s == "synthesised" || s == "synthesized") return ContextSource::kSynthesised;
-  throw robot::ConfigError(where + ": context: unknown source '" + s + "' (ground_truth, synthesised)");
+  throw robot::ConfigError(where + ": context: unknown source '" + core::one_line(s, 40) + "' (ground_truth, synthesised)");
 }
 const char* to_string(ContextSource s) { return s == ContextSource::kGroundTruth ? "ground_truth" : "synthesised"; }
 
@@ -89,11 +90,9 @@ nlohmann::json scan_key(const PipelineSettings& p) {   // the settings a map dep
 
 PipelineSettings parse_pipeline_settings(const nlohmann::json& j, const std::string& where) {
   if (!j.is_object()) throw robot::ConfigError(where + ": must be a JSON object");
-  static const char* const kKeys[] = {"envelopes", "context", "map_dir", "fitter", "frames", "width",
-                                      "height", "noise", "pose_noise_m", "pose_noise_deg", "llm"};
-  for (const auto& [key, value] : j.items())
-    if (std::none_of(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; }))
-      throw robot::ConfigError(where + ": unknown key '" + key + "'");
+  if (const auto unknown = core::unknown_key_in(j, {"envelopes", "context", "map_dir", "fitter", "frames", "width", "height",
+                                                    "noise", "pose_noise_m", "pose_noise_deg", "llm"}))
+    throw robot::ConfigError(where + ": " + *unknown);
   PipelineSettings p;
   p.envelopes = parse_envelope_source(string_field(j, "envelopes", "ground_truth", where), where);
   p.context = parse_context_source(string_field(j, "context", "ground_truth", where), where);
@@ -102,18 +101,31 @@ PipelineSettings parse_pipeline_settings(const nlohmann::json& j, const std::str
     throw robot::ConfigError(where + ": envelopes 'map' needs 'map_dir' (a folder written by semsafe map)");
   p.fitter = string_field(j, "fitter", p.fitter, where);
   if (p.fitter != "auto" && p.fitter != "ceres" && p.fitter != "bounding")
-    throw robot::ConfigError(where + ": fitter: unknown '" + p.fitter + "' (auto, ceres, bounding)");
-  p.frames = static_cast<int>(number_field(j, "frames", p.frames, where));
-  p.width = static_cast<int>(number_field(j, "width", p.width, where));
-  p.height = static_cast<int>(number_field(j, "height", p.height, where));
-  if (p.frames < 2 || p.width < 64 || p.height < 48)
+    throw robot::ConfigError(where + ": fitter: unknown '" + core::one_line(p.fitter, 40) + "' (auto, ceres, bounding)");
+  // Checked as numbers before the conversion: an int cannot hold 1e300.
+  const double frames = number_field(j, "frames", p.frames, where);
+  const double width = number_field(j, "width", p.width, where);
+  const double height = number_field(j, "height", p.height, where);
+  if (!(frames >= 2 && width >= 64 && height >= 48))
     throw robot::ConfigError(where + ": need frames >= 2 and an image of at least 64x48");
+  // A scan of 10 000 frames at 4096x4096 is already hours and gigabytes; more is a typo.
+  if (frames > 10000 || width > 4096 || height > 4096)
+    throw robot::ConfigError(where + ": need frames <= 10000 and an image of at most 4096x4096");
+  p.frames = static_cast<int>(frames);
+  p.width = static_cast<int>(width);
+  p.height = static_cast<int>(height);
   if (j.contains("noise")) {
     if (!j["noise"].is_boolean()) throw robot::ConfigError(where + ": 'noise' must be true or false");
     p.noise = j["noise"].get<bool>();
   }
   p.pose_noise_m = number_field(j, "pose_noise_m", p.pose_noise_m, where);
   p.pose_noise_deg = number_field(j, "pose_noise_deg", p.pose_noise_deg, where);
+  // Camera pose noise of a handheld scan: millimetres to centimetres and a degree or two; beyond
+  // 0.5 m or 45 degrees there is no map left to make.
+  if (!(p.pose_noise_m >= 0 && p.pose_noise_m <= 0.5))
+    throw robot::ConfigError(where + ": 'pose_noise_m' must lie in [0, 0.5]");
+  if (!(p.pose_noise_deg >= 0 && p.pose_noise_deg <= 45))
+    throw robot::ConfigError(where + ": 'pose_noise_deg' must lie in [0, 45]");
   if (j.contains("llm")) {
     p.llm = j["llm"];
     try {

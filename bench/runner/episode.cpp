@@ -6,12 +6,15 @@
 #include <memory>
 #include <iterator>
 #include <optional>
+#include <string_view>
+#include <vector>
 
 #include "bench/runner/episode_log.h"
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/ground_truth_objects.h"
 #include "bench/runner/operator_factory.h"
 #include "core/io.h"
+#include "core/key_check.h"
 #include "filter/safety_filter.h"
 #include "filter/semantic_adapter.h"
 #include "robot/backend_config.h"
@@ -56,6 +59,24 @@ double json_number(const nlohmann::json& j, const char* key, double fallback, co
   return j[key].get<double>();
 }
 
+// A number in [lo, hi] (finite by construction), refused with the range in the message.
+double json_number_in(const nlohmann::json& j, const char* key, double fallback, double lo, double hi,
+                      const std::string& where) {
+  const double v = json_number(j, key, fallback, where);
+  if (!(v >= lo && v <= hi))
+    throw robot::ConfigError(where + ": '" + key + "' must lie in [" + nlohmann::json(lo).dump() + ", " +
+                             nlohmann::json(hi).dump() + "]");
+  return v;
+}
+
+void check_keys(const nlohmann::json& j, const std::vector<std::string_view>& known, const std::string& where) {
+  if (!j.is_object()) throw robot::ConfigError(where + ": must be a JSON object");
+  if (const auto message = core::unknown_key_in(j, known)) throw robot::ConfigError(where + ": " + *message);
+}
+
+// Longest episode a configuration may ask for: 24 h at 45 Hz (Table III's are 10 min); more is a typo.
+constexpr double kMaxSteps = 24 * 3600 * 45;
+
 // A barrier that cannot be evaluated (NaN) counts as violated in the statistics, never as far away.
 double nan_as_violated(double h) { return std::isnan(h) ? -std::numeric_limits<double>::infinity() : h; }
 
@@ -66,18 +87,19 @@ bool json_bool(const nlohmann::json& j, const char* key, bool fallback, const st
 }
 
 void apply_episode_section(const nlohmann::json& e, const std::string& where, EpisodeConfig& c) {
-  if (!e.is_object()) throw robot::ConfigError(where + ": must be a JSON object");
-  for (const auto& [key, value] : e.items())
-    if (key != "steps" && key != "operator" && key != "adversarial_speed_m_s" && key != "log_steps")
-      throw robot::ConfigError(where + ": unknown key '" + key + "' (steps, operator, adversarial_speed_m_s, log_steps)");
+  check_keys(e, {"steps", "operator", "adversarial_speed_m_s", "log_steps"}, where);
   const double steps = json_number(e, "steps", c.steps, where);
   if (steps < 1) throw robot::ConfigError(where + ": 'steps' must be at least 1");
+  if (steps != std::floor(steps) || steps > kMaxSteps)
+    throw robot::ConfigError(where + ": 'steps' must be a whole number of at most " + nlohmann::json(kMaxSteps).dump() +
+                             " (24 h at 45 Hz)");
   c.steps = static_cast<int>(steps);
   if (e.contains("operator")) {
     if (!e["operator"].is_string()) throw robot::ConfigError(where + ": 'operator' must be a string");
     c.operator_kind = e["operator"].get<std::string>();
   }
-  c.adversarial_speed_m_s = json_number(e, "adversarial_speed_m_s", c.adversarial_speed_m_s, where);
+  // Up to the FR3's 3 m/s Cartesian speed limit (the filter scales what it passes on anyway).
+  c.adversarial_speed_m_s = json_number_in(e, "adversarial_speed_m_s", c.adversarial_speed_m_s, 0.0, 3.0, where);
   c.log_steps = json_bool(e, "log_steps", c.log_steps, where);
 }
 
@@ -135,8 +157,8 @@ FilterMode parse_filter_mode(const std::string& s) {
 nlohmann::json read_config_json(const std::string& path) {
   try {
     return nlohmann::json::parse(core::read_text_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw robot::ConfigError(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
+    throw robot::ConfigError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   } catch (const core::IoError& e) {
     throw robot::ConfigError(e.what());
   }
@@ -145,9 +167,7 @@ nlohmann::json read_config_json(const std::string& path) {
 void apply_config_file(const std::string& path, EpisodeConfig& c) {
   const nlohmann::json j = read_config_json(path);
   if (!j.is_object()) throw robot::ConfigError(path + ": must be a JSON object");
-  for (const auto& [key, value] : j.items())
-    if (key != "robot" && key != "filter" && key != "teleop" && key != "episode" && key != "pipeline")
-      throw robot::ConfigError(path + ": unknown section '" + key + "' (robot, filter, teleop, episode, pipeline)");
+  check_keys(j, {"robot", "filter", "teleop", "episode", "pipeline"}, path);
   apply_config_json(j, path, c);
 }
 
@@ -163,10 +183,14 @@ void apply_config_json(const nlohmann::json& j, const std::string& path, Episode
   if (j.contains("teleop")) {
     const auto& t = j["teleop"];
     const std::string where = path + ": teleop";
-    c.teleop.max_speed_m_s = json_number(t, "max_speed_m_s", c.teleop.max_speed_m_s, where);
-    c.teleop.lowpass_tau_s = json_number(t, "lowpass_tau_s", c.teleop.lowpass_tau_s, where);
-    c.teleop.noise_m_s = json_number(t, "noise_m_s", c.teleop.noise_m_s, where);
-    c.teleop.rotation_rate_rad_s = json_number(t, "rotation_rate_rad_s", c.teleop.rotation_rate_rad_s, where);
+    check_keys(t, {"max_speed_m_s", "lowpass_tau_s", "noise_m_s", "rotation_rate_rad_s"}, where);
+    // An operator's hand: at most the FR3's 3 m/s Cartesian limit (fr3_facts §2.3), a smoothing of at most 10 s,
+    // noise up to 1 m/s and wrist rotation up to the FR3's 2.5 rad/s; none of them negative.
+    c.teleop.max_speed_m_s = json_number_in(t, "max_speed_m_s", c.teleop.max_speed_m_s, 0.0, 3.0, where);
+    if (!(c.teleop.max_speed_m_s > 0)) throw robot::ConfigError(where + ": 'max_speed_m_s' must be positive");
+    c.teleop.lowpass_tau_s = json_number_in(t, "lowpass_tau_s", c.teleop.lowpass_tau_s, 0.0, 10.0, where);
+    c.teleop.noise_m_s = json_number_in(t, "noise_m_s", c.teleop.noise_m_s, 0.0, 1.0, where);
+    c.teleop.rotation_rate_rad_s = json_number_in(t, "rotation_rate_rad_s", c.teleop.rotation_rate_rad_s, 0.0, 2.5, where);
   }
   if (j.contains("episode")) apply_episode_section(j["episode"], path + ": episode", c);
   if (j.contains("pipeline")) c.pipeline = parse_pipeline_settings(j["pipeline"], path + ": pipeline");

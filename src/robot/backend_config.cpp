@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/key_check.h"
 #include "robot/mujoco_backend.h"
 #include "robot/realtime/shaped_backend.h"
 #ifdef SEMSAFE_HAVE_LIBFRANKA
@@ -30,6 +31,9 @@ std::string string_field(const nlohmann::json& j, const char* key, const std::st
 
 BackendConfig parse_backend_config(const nlohmann::json& j, const std::string& where) {
   if (!j.is_object()) throw ConfigError(where + ": must be a JSON object");
+  if (const auto unknown = core::unknown_key_in(j, {"backend", "control_rate_hz", "physics_rate_hz", "max_tracking_error_rad",
+                                                    "initial_pose", "robot_ip", "gravity_compensation", "realtime", "franka"}))
+    throw ConfigError(where + ": " + *unknown);
   BackendConfig c;
   c.backend = string_field(j, "backend", c.backend, where);
   c.control_rate_hz = positive_number(j, "control_rate_hz", c.control_rate_hz, where);

@@ -3,30 +3,63 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io.h"
+#include "core/key_check.h"
 #include "sim/scene.h"
 #include "sim/scene_json.h"
+#include "sim/scene_limits.h"
 
 namespace semsafe::sim {
 namespace {
 
-nlohmann::json load_catalogue(std::string& path) {
-  path = models_dir() + "/held_objects.json";
+std::string catalogue_path() { return models_dir() + "/held_objects.json"; }
+
+// The catalogue's "objects" member, checked for its shape (every entry's contents are checked
+// when that entry is loaded).
+nlohmann::json load_objects(const std::string& path) {
+  nlohmann::json catalogue;
   try {
-    return nlohmann::json::parse(core::read_text_file(path));
+    catalogue = nlohmann::json::parse(core::read_text_file(path));
   } catch (const core::IoError& e) {
     throw SceneError(e.what());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw SceneError(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
+    throw SceneError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   }
+  try {
+    check_keys(catalogue, {"comment", "objects"}, "catalogue");
+  } catch (const SceneError& e) {
+    throw SceneError(path + ": " + e.what());
+  }
+  if (!catalogue.contains("objects") || !catalogue["objects"].is_object())
+    throw SceneError(path + ": missing object 'objects'");
+  for (const auto& [name, value] : catalogue["objects"].items()) {
+    if (name.empty() || name == "none" || name.size() > limits::kMaxNameLength ||
+        core::one_line(name, limits::kMaxNameLength) != name)
+      throw SceneError(path + ": held object name '" + core::one_line(name, 60) + "' must have 1 to " +
+                       std::to_string(limits::kMaxNameLength) + " printable characters and not be 'none'");
+  }
+  return catalogue["objects"];
+}
+
+HeldObject parse_held_object(const nlohmann::json& entry, const std::string& name, const std::string& path) {
+  const std::string where = path + ": held object '" + name + "'";
+  HeldObject h;
+  h.name = name;
+  check_keys(entry, {"mass_kg", "parts"}, where);
+  h.mass_kg = json_number_in(entry, "mass_kg", 0.1, 0.0, limits::kMaxHeldMass_kg, where);
+  h.parts = parse_parts(entry, where, {limits::kMaxHeldHalfExtent_m, limits::kMaxHeldParts});
+  for (std::size_t i = 0; i < h.parts.size(); ++i)
+    if (!(h.parts[i].pose.translation().norm() <= limits::kMaxHeldOffset_m))
+      throw SceneError(where + " parts[" + std::to_string(i) + "]: 'pos' is more than " +
+                       std::to_string(limits::kMaxHeldOffset_m).substr(0, 3) + " m from the TCP");
+  return h;
 }
 
 }  // namespace
 
 std::vector<std::string> list_held_objects() {
-  std::string path;
-  const auto catalogue = load_catalogue(path);
+  const auto objects = load_objects(catalogue_path());
   std::vector<std::string> names = {"none"};
-  for (const auto& [name, value] : catalogue["objects"].items()) names.push_back(name);
+  for (const auto& [name, value] : objects.items()) names.push_back(name);
   return names;
 }
 
@@ -34,20 +67,18 @@ HeldObject load_held_object(const std::string& name) {
   HeldObject h;
   h.name = name;
   if (name.empty() || name == "none") return h;
-  std::string path;
-  const auto catalogue = load_catalogue(path);
-  if (!catalogue.contains("objects") || !catalogue["objects"].is_object())
-    throw SceneError(path + ": missing object 'objects'");
-  const auto& objects = catalogue["objects"];
+  const std::string path = catalogue_path();
+  const auto objects = load_objects(path);
   if (!objects.contains(name)) {
     std::string known = "none";
     for (const auto& [n, v] : objects.items()) known += ", " + n;
-    throw SceneError("unknown held object '" + name + "' (known: " + known + ")");
+    throw SceneError("unknown held object '" + core::one_line(name, 60) + "' (known: " + known + ")");
   }
-  const std::string where = path + ": held object '" + name + "'";
-  h.mass_kg = json_number_or(objects[name], "mass_kg", 0.1, where);
-  h.parts = parse_parts(objects[name], where);
-  return h;
+  try {
+    return parse_held_object(objects[name], name, path);
+  } catch (const nlohmann::json::exception& e) {   // a reader let a wrong type through
+    throw SceneError(path + ": held object '" + name + "': " + core::one_line(e.what(), 200));
+  }
 }
 
 }  // namespace semsafe::sim

@@ -5,9 +5,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 
 #include "core/io.h"
+#include "core/key_check.h"
 #include "sim/scene_json.h"
+#include "sim/scene_limits.h"
 
 namespace semsafe::sim {
 namespace fs = std::filesystem;
@@ -64,21 +67,64 @@ bool footprints_overlap(const SceneObject& a, const SceneObject& b) {
   return (alo.array() < bhi.array()).all() && (blo.array() < ahi.array()).all();
 }
 
+// A point of the scene (an object's position, a part's centre, a workspace corner) must lie
+// within reach of the scene's purpose: see limits::kMaxDistanceFromBase_m.
+void check_near_base(const Eigen::Vector3d& p, const std::string& what) {
+  if (!(p.norm() <= limits::kMaxDistanceFromBase_m)) {
+    std::ostringstream m;
+    m << what << " is " << p.norm() << " m from the robot base, beyond the limit of " << limits::kMaxDistanceFromBase_m
+      << " m";
+    throw SceneError(m.str());
+  }
+}
+
 ObjectTemplate parse_object(const nlohmann::json& j, const std::string& where) {
   ObjectTemplate t;
-  t.object.name = json_field<std::string>(j, "name", where);
+  check_keys(j, {"name", "label", "support", "pos", "yaw_deg", "randomize", "parts"}, where);
+  t.object.name = json_name(j, "name", where);
   const std::string here = where + " object '" + t.object.name + "'";
-  t.object.label = json_field<std::string>(j, "label", here);
-  t.object.is_support = j.value("support", false);
+  t.object.label = json_name(j, "label", here);
+  t.object.is_support = json_bool_or(j, "support", false, here);
   t.pos = json_vec3(j, "pos", here);
-  t.yaw = json_number_or(j, "yaw_deg", 0.0, here) * M_PI / 180.0;
+  check_near_base(t.pos, here + ": 'pos'");
+  const double max_angle = limits::kMaxAbsAngle_deg;
+  t.yaw = json_number_in(j, "yaw_deg", 0.0, -max_angle, max_angle, here) * M_PI / 180.0;
   if (j.contains("randomize")) {
     const auto& r = j["randomize"];
-    t.randomize.xy_m = json_number_or(r, "xy_m", 0.0, here + " randomize");
-    t.randomize.yaw_rad = json_number_or(r, "yaw_deg", 0.0, here + " randomize") * M_PI / 180.0;
+    const std::string w = here + " randomize";
+    check_keys(r, {"xy_m", "yaw_deg"}, w);
+    t.randomize.xy_m = json_number_in(r, "xy_m", 0.0, 0.0, limits::kMaxRandomizeXy_m, w);
+    t.randomize.yaw_rad = json_number_in(r, "yaw_deg", 0.0, 0.0, limits::kMaxRandomizeYaw_deg, w) * M_PI / 180.0;
   }
-  t.object.parts = parse_parts(j, here);
+  t.object.parts = parse_parts(j, here, {limits::kMaxHalfExtent_m, limits::kMaxPartsPerObject});
+  for (std::size_t i = 0; i < t.object.parts.size(); ++i)
+    check_near_base(placement(t.pos, t.yaw) * t.object.parts[i].pose.translation(),
+                    here + " parts[" + std::to_string(i) + "]: the centre");
   return t;
+}
+
+void parse_scan(const nlohmann::json& c, ScanOrbit& o) {
+  check_keys(c, {"lookat", "distance_m", "azimuth_start_deg", "azimuth_end_deg", "elevation_min_deg", "elevation_max_deg"},
+             "scan");
+  if (c.contains("lookat")) o.lookat = json_vec3(c, "lookat", "scan");
+  check_near_base(o.lookat, "scan: 'lookat'");
+  if (c.contains("distance_m") && !(json_number_or(c, "distance_m", 0.0, "scan") > 0))
+    throw SceneError("scan: 'distance_m' must be positive");
+  o.distance_m = json_number_in(c, "distance_m", o.distance_m, 0.0, limits::kMaxScanDistance_m, "scan");
+  const double turn = limits::kMaxAbsAngle_deg;
+  o.azimuth_start_deg = json_number_in(c, "azimuth_start_deg", o.azimuth_start_deg, -turn, turn, "scan");
+  o.azimuth_end_deg = json_number_in(c, "azimuth_end_deg", o.azimuth_end_deg, -turn, turn, "scan");
+  o.elevation_min_deg = json_number_in(c, "elevation_min_deg", o.elevation_min_deg, -90.0, 90.0, "scan");
+  o.elevation_max_deg = json_number_in(c, "elevation_max_deg", o.elevation_max_deg, -90.0, 90.0, "scan");
+}
+
+void parse_workspace(const nlohmann::json& w, Workspace& ws) {
+  check_keys(w, {"min", "max"}, "workspace");
+  ws.min = json_vec3(w, "min", "workspace");
+  ws.max = json_vec3(w, "max", "workspace");
+  check_near_base(ws.min, "workspace: 'min'");
+  check_near_base(ws.max, "workspace: 'max'");
+  if (!(ws.min.array() < ws.max.array()).all()) throw SceneError("workspace: 'min' must be below 'max' on every axis");
 }
 
 }  // namespace
@@ -142,36 +188,33 @@ SceneDescription parse_scene(const std::string& text, const std::string& source,
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw SceneError(source + ": not valid JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
+    throw SceneError(source + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   }
   try {
     SceneDescription s;
     s.source_path = source;
     s.seed = seed;
-    s.name = json_field<std::string>(j, "name", "scene");
-    s.description = j.value("description", "");
-    if (j.contains("workspace")) {
-      s.workspace.min = json_vec3(j["workspace"], "min", "workspace");
-      s.workspace.max = json_vec3(j["workspace"], "max", "workspace");
-    }
-    if (j.contains("scan")) {
-      const auto& c = j["scan"];
-      auto& o = s.scan;
-      if (c.contains("lookat")) o.lookat = json_vec3(c, "lookat", "scan");
-      o.distance_m = json_number_or(c, "distance_m", o.distance_m, "scan");
-      o.azimuth_start_deg = json_number_or(c, "azimuth_start_deg", o.azimuth_start_deg, "scan");
-      o.azimuth_end_deg = json_number_or(c, "azimuth_end_deg", o.azimuth_end_deg, "scan");
-      o.elevation_min_deg = json_number_or(c, "elevation_min_deg", o.elevation_min_deg, "scan");
-      o.elevation_max_deg = json_number_or(c, "elevation_max_deg", o.elevation_max_deg, "scan");
-      if (!(o.distance_m > 0)) throw SceneError("scan: 'distance_m' must be positive");
-    }
+    check_keys(j, {"name", "description", "scan", "workspace", "objects"}, "scene");
+    s.name = json_name(j, "name", "scene");
+    if (j.contains("description")) s.description = json_string(j, "description", "scene");
+    if (j.contains("workspace")) parse_workspace(j["workspace"], s.workspace);
+    if (j.contains("scan")) parse_scan(j["scan"], s.scan);
     if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty())
       throw SceneError("'objects' must be a non-empty array");
+    if (j["objects"].size() > limits::kMaxObjects)
+      throw SceneError("'objects' has " + std::to_string(j["objects"].size()) + " entries, more than the limit of " +
+                       std::to_string(limits::kMaxObjects));
 
     std::vector<ObjectTemplate> templates;
-    for (size_t i = 0; i < j["objects"].size(); ++i)
+    std::size_t parts = 0;
+    for (size_t i = 0; i < j["objects"].size(); ++i) {
       templates.push_back(parse_object(j["objects"][i], "objects[" + std::to_string(i) + "]"));
+      parts += templates.back().object.parts.size();
+    }
+    if (parts > limits::kMaxPartsPerScene)
+      throw SceneError("the objects have " + std::to_string(parts) + " parts in all, more than the limit of " +
+                       std::to_string(limits::kMaxPartsPerScene));
 
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -199,6 +242,8 @@ SceneDescription parse_scene(const std::string& text, const std::string& source,
     return s;
   } catch (const SceneError& e) {
     throw SceneError(source + ": " + e.what());
+  } catch (const nlohmann::json::exception& e) {   // a reader above let a wrong type through
+    throw SceneError(source + ": " + core::one_line(e.what(), 200));
   }
 }
 

@@ -3,19 +3,18 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
+#include <vector>
 
+#include "core/key_check.h"
 #include "robot/backend_config.h"
 
 namespace semsafe::robot {
 namespace {
 
-void only_keys(const nlohmann::json& j, std::initializer_list<const char*> keys, const std::string& where) {
+void only_keys(const nlohmann::json& j, const std::vector<std::string_view>& keys, const std::string& where) {
   if (!j.is_object()) throw ConfigError(where + ": must be a JSON object");
-  for (const auto& item : j.items()) {
-    bool known = false;
-    for (const char* k : keys) known = known || item.key() == k;
-    if (!known) throw ConfigError(where + ": unknown key '" + item.key() + "'");
-  }
+  if (const auto unknown = core::unknown_key_in(j, keys)) throw ConfigError(where + ": " + *unknown);
 }
 
 template <std::size_t N>

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/key_check.h"
 #include "robot/backend_config.h"
 
 namespace semsafe::robot::realtime {
@@ -24,7 +25,7 @@ void validate_realtime_config(const RealtimeConfig& c, const std::string& where)
 Interpolation parse_interpolation(const std::string& name, const std::string& where) {
   if (name == "ramp") return Interpolation::kRamp;
   if (name == "hold") return Interpolation::kHold;
-  throw ConfigError(where + ": 'interpolation' must be \"ramp\" or \"hold\", got \"" + name + "\"");
+  throw ConfigError(where + ": 'interpolation' must be \"ramp\" or \"hold\", got \"" + core::one_line(name, 40) + "\"");
 }
 
 namespace {
@@ -43,12 +44,8 @@ double number_in(const nlohmann::json& j, const char* key, double fallback, doub
 
 RealtimeConfig parse_realtime_config(const nlohmann::json& j, const std::string& where) {
   if (!j.is_object()) throw ConfigError(where + ": must be a JSON object");
-  static const char* const kKeys[] = {"enabled", "watchdog_s", "limit_margin", "velocity_scale", "interpolation"};
-  for (const auto& item : j.items()) {
-    bool known = false;
-    for (const char* k : kKeys) known = known || item.key() == k;
-    if (!known) throw ConfigError(where + ": unknown key '" + item.key() + "'");
-  }
+  if (const auto unknown = core::unknown_key_in(j, {"enabled", "watchdog_s", "limit_margin", "velocity_scale", "interpolation"}))
+    throw ConfigError(where + ": " + *unknown);
   RealtimeConfig c;
   if (j.contains("enabled")) {
     if (!j["enabled"].is_boolean()) throw ConfigError(where + ": 'enabled' must be true or false");
