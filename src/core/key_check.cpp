@@ -4,6 +4,19 @@
 #include <cstdio>
 
 namespace semsafe::core {
+namespace {
+
+// A typo: a few edits (at most a third of the longer key, two for short keys, never half of it),
+// or a known key cut short or run on ("mass" for "mass_kg", "steps_n" for "steps").
+bool close(std::string_view key, std::string_view known, std::size_t d) {
+  const std::size_t longer = std::max(key.size(), known.size());
+  const std::string_view a = key.size() < known.size() ? key : known;
+  const std::string_view b = key.size() < known.size() ? known : key;
+  const bool cut = a.size() >= 2 && b.substr(0, a.size()) == a;
+  return cut || (d <= std::max<std::size_t>(2, longer / 3) && 2 * d <= longer);
+}
+
+}  // namespace
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -27,8 +40,7 @@ std::optional<std::string> closest_key(std::string_view key, const std::vector<s
   std::size_t best_distance = 0;
   for (const auto k : known) {
     const std::size_t d = edit_distance(key, k);
-    const std::size_t allowed = std::max<std::size_t>(1, std::max(key.size(), k.size()) / 3);
-    if (d <= allowed && (!best || d < best_distance)) {
+    if (close(key, k, d) && (!best || d < best_distance)) {
       best = std::string(k);
       best_distance = d;
     }

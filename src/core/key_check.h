@@ -16,8 +16,8 @@ namespace semsafe::core {
 // Levenshtein distance (insertions, deletions and substitutions of single bytes).
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
-// The known key closest to key, if it is close enough to be a typo of it (at most a third of the
-// longer key's characters differ, and at least one); nullopt otherwise.
+// The known key closest to key, if it is close enough to be a typo of it (a few edits, or the
+// known key cut short or run on); nullopt otherwise.
 std::optional<std::string> closest_key(std::string_view key, const std::vector<std::string_view>& known);
 
 // " (did you mean 'steps'?)" for key "stepz", or "" when no known key is close.

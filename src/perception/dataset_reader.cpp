@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "core/io.h"
+#include "core/key_check.h"
 
 namespace semsafe::perception {
 namespace {
@@ -29,7 +31,7 @@ json read_json(const std::string& path) {
   try {
     return json::parse(text);
   } catch (const json::exception& e) {
-    throw DatasetError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+    throw DatasetError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   }
 }
 
@@ -43,11 +45,30 @@ T required(const json& j, const char* key, const std::string& path) {
   }
 }
 
+// A whole number in [lo, hi]: a JSON float (3.7, 1e20) is refused rather than truncated, and
+// nothing outside an int's range is ever converted.
+int required_int(const json& j, const char* key, long long lo, long long hi, const std::string& path) {
+  if (!j.is_object() || !j.contains(key)) throw DatasetError(path + ": missing \"" + key + "\"");
+  const json& v = j.at(key);
+  const bool whole = v.is_number_integer() || (v.is_number_float() && v.get<double>() == std::floor(v.get<double>()));
+  const double d = v.is_number() ? v.get<double>() : 0.0;
+  if (!whole || !(d >= static_cast<double>(lo) && d <= static_cast<double>(hi)))
+    throw DatasetError(path + ": \"" + key + "\" must be a whole number in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "]");
+  return static_cast<int>(d);
+}
+
+// Largest image side the reader accepts: 8192 pixels is beyond any depth camera (and a
+// 1e9-pixel intrinsics.json would otherwise allocate gigabytes before the first image is read).
+constexpr long long kMaxImageSide = 8192;
+// Most frames a dataset may declare (an hour at 30 Hz is 108 000).
+constexpr long long kMaxFrames = 1000000;
+
 CameraIntrinsics read_intrinsics(const std::string& path) {
   const json j = read_json(path);
   CameraIntrinsics k;
-  k.width = required<int>(j, "width", path);
-  k.height = required<int>(j, "height", path);
+  k.width = required_int(j, "width", 1, kMaxImageSide, path);
+  k.height = required_int(j, "height", 1, kMaxImageSide, path);
   k.fx = required<double>(j, "fx", path);
   k.fy = required<double>(j, "fy", path);
   k.cx = required<double>(j, "cx", path);
@@ -97,7 +118,7 @@ std::vector<DatasetFrameFiles> read_associations(const std::string& dir, const s
       f.index = std::stoi(cols[0], &used);
       if (used != cols[0].size() || f.index < 0) throw std::invalid_argument("index");
     } catch (const std::exception&) {
-      throw DatasetError(where + ": frame index \"" + cols[0] + "\" is not a non-negative integer");
+      throw DatasetError(where + ": frame index \"" + core::one_line(cols[0], 40) + "\" is not a non-negative integer");
     }
     if (!seen.insert(f.index).second) throw DatasetError(where + ": frame " + cols[0] + " listed twice");
     f.color = cols[1];
@@ -105,6 +126,10 @@ std::vector<DatasetFrameFiles> read_associations(const std::string& dir, const s
     if (cols.size() == 4) f.seg = cols[3];
     for (const std::string* rel : {&f.color, &f.depth, &f.seg}) {
       if (rel->empty()) continue;
+      // Listed files are the dataset's own: a path out of its folder is refused, not followed.
+      const fs::path p(*rel);
+      if (p.is_absolute() || std::any_of(p.begin(), p.end(), [](const fs::path& c) { return c == ".."; }))
+        throw DatasetError(where + ": \"" + core::one_line(*rel, 80) + "\" is not a path inside the dataset folder");
       if (!fs::is_regular_file(fs::path(dir) / *rel))
         throw DatasetError((fs::path(dir) / *rel).string() + ": missing (listed in associations.txt line " +
                            std::to_string(line_no) + ")");
@@ -123,7 +148,7 @@ std::vector<DatasetObjectInfo> read_objects(const std::string& path) {
   for (size_t i = 0; i < j.size(); ++i) {
     const std::string where = path + " entry " + std::to_string(i);
     DatasetObjectInfo o;
-    o.instance_id = required<int>(j[i], "instance_id", where);
+    o.instance_id = required_int(j[i], "instance_id", 1, 65534, where);
     o.name = required<std::string>(j[i], "name", where);
     o.label = required<std::string>(j[i], "label", where);
     if (o.instance_id < 1 || o.instance_id > 65534)
@@ -131,6 +156,10 @@ std::vector<DatasetObjectInfo> read_objects(const std::string& path) {
     if (o.label.empty()) throw DatasetError(where + ": empty label");
     if (!ids.insert(o.instance_id).second)
       throw DatasetError(where + ": instance_id " + std::to_string(o.instance_id) + " used twice");
+    if (o.name.empty() || core::one_line(o.name, 200) != o.name)
+      throw DatasetError(where + ": name \"" + core::one_line(o.name, 60) + "\" must be 1 to 200 printable characters");
+    if (core::one_line(o.label, 200) != o.label)
+      throw DatasetError(where + ": label \"" + core::one_line(o.label, 60) + "\" must be at most 200 printable characters");
     if (!names.insert(o.name).second) throw DatasetError(where + ": name \"" + o.name + "\" used twice");
     objects.push_back(o);
   }
@@ -155,7 +184,8 @@ std::map<int, Eigen::Isometry3d> parse_poses(const std::string& text, const std:
     const Eigen::Vector4d q(qx, qy, qz, qw);
     if (!q.allFinite() || !std::isfinite(tx) || !std::isfinite(ty) || !std::isfinite(tz))
       throw DatasetError(where + ": non-finite pose");
-    if (index < 0 || index != std::floor(index)) throw DatasetError(where + ": frame index must be a non-negative integer");
+    if (index < 0 || index != std::floor(index) || index > kMaxFrames)
+      throw DatasetError(where + ": frame index must be a whole number in [0, " + std::to_string(kMaxFrames) + "]");
     // A quaternion only describes a rotation when it has unit norm; anything else is a scaled,
     // non-rigid transform that would warp the map.
     if (std::abs(q.norm() - 1.0) > 1e-3) {
@@ -181,12 +211,20 @@ RgbdDataset RgbdDataset::open(const std::string& dir) {
   const auto format = required<std::string>(meta, "format", meta_path);
   if (format != "semsafe-rgbd-1")
     throw DatasetError(meta_path + ": format \"" + format + "\" is not semsafe-rgbd-1");
-  const int declared = required<int>(meta, "frames", meta_path);
-  if (declared <= 0) throw DatasetError(meta_path + ": \"frames\" must be positive");
-  if (meta.contains("scene") && meta["scene"].is_string()) ds.scene_ = meta["scene"].get<std::string>();
-  // The scene's placement seed: "scene_seed" as `semsafe render` writes it, or "seed".
-  for (const char* key : {"seed", "scene_seed"})
-    if (meta.contains(key) && meta[key].is_number_unsigned()) ds.seed_ = meta[key].get<std::uint64_t>();
+  const int declared = required_int(meta, "frames", 1, kMaxFrames, meta_path);
+  if (meta.contains("scene")) {
+    if (!meta["scene"].is_string() || core::one_line(meta["scene"].get<std::string>(), 200) != meta["scene"].get<std::string>())
+      throw DatasetError(meta_path + ": \"scene\" must be a scene name (a string of printable characters)");
+    ds.scene_ = meta["scene"].get<std::string>();
+  }
+  // The scene's placement seed: "scene_seed" as `semsafe render` writes it, or "seed". A seed of
+  // another type would silently map the nominal layout, so it is an error.
+  for (const char* key : {"seed", "scene_seed"}) {
+    if (!meta.contains(key)) continue;
+    if (!meta[key].is_number_unsigned())
+      throw DatasetError(meta_path + ": \"" + key + "\" must be a non-negative integer");
+    ds.seed_ = meta[key].get<std::uint64_t>();
+  }
 
   ds.intrinsics_ = read_intrinsics((fs::path(dir) / "intrinsics.json").string());
   const std::string poses_path = (fs::path(dir) / "poses.txt").string();

@@ -207,6 +207,58 @@ TEST(EpisodeErrors, AMalformedConfigFileIsNamed) {
   }
 }
 
+// The one-line message apply_config_file gives for a run.json holding text, or "" when it loads.
+std::string config_error(const std::string& text) {
+  test::TempDir tmp;
+  core::write_file_atomic(tmp.file("run.json"), text);
+  EpisodeConfig c;
+  try {
+    apply_config_file(tmp.file("run.json"), c);
+  } catch (const robot::ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(tmp.file("run.json") + ": ", 0), 0u) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    return msg.substr(tmp.file("run.json").size() + 2);
+  }
+  return "";
+}
+
+TEST(EpisodeConfigErrors, UnknownKeysInEverySectionGetTheClosestKnownKey) {
+  EXPECT_EQ(config_error(R"({"episode": {"stepz": 10}})"), "episode: unknown key 'stepz' (did you mean 'steps'?)");
+  EXPECT_EQ(config_error(R"({"teleop": {"max_speed": 0.2}})"),
+            "teleop: unknown key 'max_speed' (did you mean 'max_speed_m_s'?)");
+  EXPECT_EQ(config_error(R"({"robot": {"control_rate": 45}})"),
+            "robot: unknown key 'control_rate' (did you mean 'control_rate_hz'?)");
+  EXPECT_EQ(config_error(R"({"pipeline": {"frame": 30}})"), "pipeline: unknown key 'frame' (did you mean 'frames'?)");
+  EXPECT_EQ(config_error(R"({"episodes": {}})"), "unknown key 'episodes' (did you mean 'episode'?)");
+  EXPECT_EQ(config_error(R"({"filter": {"dt": 0.1}})"),
+            "filter: filter settings: unknown key dt (did you mean 'dt_s'?)");
+}
+
+TEST(EpisodeConfigErrors, ANumberJsonCannotHoldNamesTheFile) {
+  EXPECT_EQ(config_error(R"({"episode": {"steps": 1e999}})").rfind("not valid JSON", 0), 0u);
+}
+
+TEST(EpisodeConfigErrors, NegativeNonWholeOrAbsurdValuesAreRefusedWithTheRange) {
+  EXPECT_EQ(config_error(R"({"teleop": {"noise_m_s": -0.1}})"), "teleop: 'noise_m_s' must lie in [0.0, 1.0]");
+  EXPECT_EQ(config_error(R"({"teleop": {"max_speed_m_s": 0}})"), "teleop: 'max_speed_m_s' must be positive");
+  EXPECT_EQ(config_error(R"({"teleop": {"max_speed_m_s": 1e300}})"), "teleop: 'max_speed_m_s' must lie in [0.0, 3.0]");
+  EXPECT_EQ(config_error(R"({"teleop": "fast"})"), "teleop: must be a JSON object");
+  EXPECT_NE(config_error(R"({"episode": {"steps": 1e300}})").find("'steps' must be a whole number"), std::string::npos);
+  EXPECT_NE(config_error(R"({"episode": {"steps": 10.5}})").find("'steps' must be a whole number"), std::string::npos);
+  EXPECT_NE(config_error(R"({"episode": {"adversarial_speed_m_s": -1}})").find("adversarial_speed_m_s"), std::string::npos);
+  EXPECT_EQ(config_error(R"({"pipeline": {"pose_noise_m": -0.01}})"), "pipeline: 'pose_noise_m' must lie in [0, 0.5]");
+  EXPECT_EQ(config_error(R"({"pipeline": {"pose_noise_deg": 1e9}})"), "pipeline: 'pose_noise_deg' must lie in [0, 45]");
+  EXPECT_NE(config_error(R"({"pipeline": {"frames": 1e12}})").find("frames <= 10000"), std::string::npos);
+}
+
+TEST(EpisodeConfigErrors, TheRepositoryStyleSectionsStillLoad) {
+  EXPECT_EQ(config_error(R"({"robot": {"backend": "mujoco", "control_rate_hz": 45}, "teleop": {"noise_m_s": 0.0},
+                             "episode": {"steps": 27000, "log_steps": false, "operator": "adversarial"},
+                             "pipeline": {"envelopes": "perception", "context": "synthesised", "pose_noise_m": 0.005}})"),
+            "");
+}
+
 TEST(EpisodeErrors, AMissingGroundTruthRowIsAnErrorNotASilentlySafeContext) {
   EXPECT_THROW(ground_truth_context(default_cases_path(), "plutonium rod", {"laptop"}), std::runtime_error);
 }

@@ -159,6 +159,53 @@ TEST(DatasetReader, WrongFormatOrMissingIntrinsicsAreErrors) {
   EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open((d.dir.path / "nope").string()); }), "nope"));
 }
 
+TEST(DatasetReader, NonWholeOrOutOfRangeCountsAndSizesAreRefusedNotTruncated) {
+  SmallDataset d("whole_numbers");
+  testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":4.7})");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "dataset.json: \"frames\" must be a whole number"));
+  testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":1e20})");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "\"frames\" must be a whole number in [1, 1000000]"));
+  testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":4})");
+  testing::write_text(d.dir.path / "intrinsics.json",
+                      R"({"width":1e12,"height":120,"fx":100,"fy":100,"cx":80,"cy":60})");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "intrinsics.json: \"width\" must be a whole number in [1, 8192]"));
+}
+
+TEST(DatasetReader, ASeedOrSceneOfTheWrongTypeIsAnErrorNotTheNominalLayout) {
+  SmallDataset d("seed_type");
+  testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":4,"scene_seed":-3})");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "dataset.json: \"scene_seed\" must be a non-negative integer"));
+  testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":4,"scene":7})");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "dataset.json: \"scene\" must be a scene name"));
+  testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":4,"scene_seed":12})");
+  EXPECT_EQ(RgbdDataset::open(d.dir.str()).seed(), 12u);
+}
+
+TEST(DatasetReader, ObjectIdsMustBeWholeAndNamesPrintable) {
+  SmallDataset d("objects_values");
+  testing::write_text(d.dir.path / "objects.json", R"([{"instance_id":1.5,"name":"a","label":"cup"}])");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "objects.json entry 0: \"instance_id\" must be a whole number in [1, 65534]"));
+  testing::write_text(d.dir.path / "objects.json", R"([{"instance_id":1,"name":"a\nb","label":"cup"}])");
+  const std::string e = error_of([&] { RgbdDataset::open(d.dir.str()); });
+  EXPECT_TRUE(contains(e, "printable characters") && !contains(e, "\n")) << e;
+}
+
+TEST(DatasetReader, FilesOutsideTheDatasetFolderAreRefused) {
+  SmallDataset d("outside");
+  std::string assoc = "0 color/000000.png ../outside_depth.png\n";
+  for (int i = 1; i < 4; ++i)
+    assoc += std::to_string(i) + " color/" + testing::frame_name(i) + ".png depth/" + testing::frame_name(i) + ".png\n";
+  testing::write_text(d.dir.path / "associations.txt", assoc);
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }),
+                       "associations.txt line 1: \"../outside_depth.png\" is not a path inside the dataset folder"));
+}
+
+TEST(DatasetReader, AHugeFrameIndexInPosesIsRefused) {
+  SmallDataset d("pose_index");
+  testing::write_text(d.dir.path / "poses.txt", "1e30 0 0 1 0 0 0 1\n");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "poses.txt line 1: frame index must be a whole number"));
+}
+
 TEST(DatasetReader, SkippingBadFramesTurnsThemIntoWarnings) {
   SmallDataset d("skip_bad");
   cv::imwrite((d.dir.path / "depth" / "000001.png").string(), cv::Mat::zeros(60, 80, CV_16UC1));

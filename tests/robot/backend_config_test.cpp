@@ -54,6 +54,15 @@ TEST(BackendConfig, ControlFasterThanPhysicsIsAnError) {
 }
 
 #ifndef SEMSAFE_HAVE_LIBFRANKA   // with libfranka this would try to connect to the robot
+TEST(BackendConfig, UnknownKeysAreRefusedWithTheClosestKnownKey) {
+  EXPECT_EQ(error_of({{"physics_rate", 1000}}),
+            "run.json robot: unknown key 'physics_rate' (did you mean 'physics_rate_hz'?)");
+  EXPECT_EQ(error_of({{"realtime", {{"watchdog", 0.05}}}}),
+            "run.json robot realtime: unknown key 'watchdog' (did you mean 'watchdog_s'?)");
+  EXPECT_EQ(error_of({{"franka", {{"colision", nlohmann::json::object()}}}}),
+            "run.json robot franka: unknown key 'colision' (did you mean 'collision'?)");
+}
+
 TEST(BackendFactory, FrankaIsRefusedClearlyInABuildWithoutLibfranka) {
   BackendConfig c;
   c.backend = "franka";

@@ -1,0 +1,3 @@
+semsafe_gtest(core_key_check_tests
+  SOURCES key_check_test.cpp
+  DEPS semsafe_core)
