@@ -130,8 +130,8 @@ PipelineSettings parse_pipeline_settings(const nlohmann::json& j, const std::str
     p.llm = j["llm"];
     try {
       llm::llm_config_from_json(p.llm, where + ": llm");   // errors now, not in a worker
-    } catch (const std::exception& e) {
-      throw robot::ConfigError(e.what());
+    } catch (const std::exception& e) {   // one line, however long a key the llm reader echoes
+      throw robot::ConfigError(core::one_line(e.what(), 300));
     }
   }
   return p;

@@ -97,6 +97,9 @@ void apply_episode_section(const nlohmann::json& e, const std::string& where, Ep
   if (e.contains("operator")) {
     if (!e["operator"].is_string()) throw robot::ConfigError(where + ": 'operator' must be a string");
     c.operator_kind = e["operator"].get<std::string>();
+    // Which operators exist is the factory's to say when the episode starts; a name is short and printable.
+    if (c.operator_kind.empty() || core::one_line(c.operator_kind, 64) != c.operator_kind)
+      throw robot::ConfigError(where + ": 'operator' must be 1 to 64 printable characters");
   }
   // Up to the FR3's 3 m/s Cartesian speed limit (the filter scales what it passes on anyway).
   c.adversarial_speed_m_s = json_number_in(e, "adversarial_speed_m_s", c.adversarial_speed_m_s, 0.0, 3.0, where);

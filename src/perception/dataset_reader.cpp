@@ -130,9 +130,10 @@ std::vector<DatasetFrameFiles> read_associations(const std::string& dir, const s
       const fs::path p(*rel);
       if (p.is_absolute() || std::any_of(p.begin(), p.end(), [](const fs::path& c) { return c == ".."; }))
         throw DatasetError(where + ": \"" + core::one_line(*rel, 80) + "\" is not a path inside the dataset folder");
-      if (!fs::is_regular_file(fs::path(dir) / *rel))
-        throw DatasetError((fs::path(dir) / *rel).string() + ": missing (listed in associations.txt line " +
-                           std::to_string(line_no) + ")");
+      std::error_code ec;   // a name too long for the file system is missing too, not an exception
+      if (!fs::is_regular_file(fs::path(dir) / *rel, ec))
+        throw DatasetError(core::one_line((fs::path(dir) / *rel).string(), 300) + ": missing (listed in " + path +
+                           " line " + std::to_string(line_no) + ")");
     }
     frames.push_back(f);
   }
@@ -203,14 +204,15 @@ std::map<int, Eigen::Isometry3d> parse_poses(const std::string& text, const std:
 }
 
 RgbdDataset RgbdDataset::open(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw DatasetError(dir + ": not a dataset folder (no such directory)");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw DatasetError(dir + ": not a dataset folder (no such directory)");
   RgbdDataset ds;
   ds.dir_ = dir;
   const std::string meta_path = (fs::path(dir) / "dataset.json").string();
   const json meta = read_json(meta_path);
   const auto format = required<std::string>(meta, "format", meta_path);
   if (format != "semsafe-rgbd-1")
-    throw DatasetError(meta_path + ": format \"" + format + "\" is not semsafe-rgbd-1");
+    throw DatasetError(meta_path + ": format \"" + core::one_line(format, 40) + "\" is not semsafe-rgbd-1");
   const int declared = required_int(meta, "frames", 1, kMaxFrames, meta_path);
   if (meta.contains("scene")) {
     if (!meta["scene"].is_string() || core::one_line(meta["scene"].get<std::string>(), 200) != meta["scene"].get<std::string>())
@@ -255,7 +257,7 @@ RgbdDataset RgbdDataset::open(const std::string& dir) {
     ds.frames_.push_back(f);
   }
   const auto objects_path = fs::path(dir) / "objects.json";
-  if (fs::exists(objects_path)) ds.objects_ = read_objects(objects_path.string());
+  if (fs::exists(objects_path, ec)) ds.objects_ = read_objects(objects_path.string());
   return ds;
 }
 

@@ -48,7 +48,7 @@ BackendConfig parse_backend_config(const nlohmann::json& j, const std::string& w
   if (c.control_rate_hz > c.physics_rate_hz) throw ConfigError(where + ": control_rate_hz exceeds physics_rate_hz");
   if (c.backend == "franka" && c.robot_ip.empty()) throw ConfigError(where + ": backend 'franka' needs 'robot_ip'");
   if (c.backend != "mujoco" && c.backend != "franka")
-    throw ConfigError(where + ": unknown backend '" + c.backend + "' (mujoco, franka)");
+    throw ConfigError(where + ": unknown backend '" + core::one_line(c.backend, 40) + "' (mujoco, franka)");
   // The real-time layer and the real robot's settings (issue: real-FR3 backend).
   if (j.contains("realtime")) c.realtime = realtime::parse_realtime_config(j["realtime"], where + " realtime");
   c.realtime.filter_rate_hz = c.control_rate_hz;

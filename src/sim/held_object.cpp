@@ -72,7 +72,7 @@ HeldObject load_held_object(const std::string& name) {
   if (!objects.contains(name)) {
     std::string known = "none";
     for (const auto& [n, v] : objects.items()) known += ", " + n;
-    throw SceneError("unknown held object '" + core::one_line(name, 60) + "' (known: " + known + ")");
+    throw SceneError(path + ": unknown held object '" + core::one_line(name, 60) + "' (known: " + core::one_line(known, 400) + ")");
   }
   try {
     return parse_held_object(objects[name], name, path);
