@@ -127,6 +127,8 @@ PipelineSettings parse_pipeline_settings(const nlohmann::json& j, const std::str
   if (!(p.pose_noise_deg >= 0 && p.pose_noise_deg <= 45))
     throw robot::ConfigError(where + ": 'pose_noise_deg' must lie in [0, 45]");
   if (j.contains("llm")) {
+    if (core::json_depth(j["llm"]) > core::kMaxJsonDepth)   // copying it would recurse that deep
+      throw robot::ConfigError(where + ": llm: nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");
     p.llm = j["llm"];
     try {
       llm::llm_config_from_json(p.llm, where + ": llm");   // errors now, not in a worker

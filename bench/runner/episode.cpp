@@ -159,7 +159,10 @@ FilterMode parse_filter_mode(const std::string& s) {
 
 nlohmann::json read_config_json(const std::string& path) {
   try {
-    return nlohmann::json::parse(core::read_text_file(path));
+    nlohmann::json j = nlohmann::json::parse(core::read_text_file(path));
+    if (core::json_depth(j) > core::kMaxJsonDepth)
+      throw robot::ConfigError(path + ": nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");
+    return j;
   } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
     throw robot::ConfigError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   } catch (const core::IoError& e) {

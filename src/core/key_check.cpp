@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 namespace semsafe::core {
 namespace {
@@ -67,6 +68,19 @@ std::optional<std::string> unknown_key_in(const nlohmann::json& j, const std::ve
     if (std::find(known.begin(), known.end(), std::string_view(item.key())) == known.end())
       return unknown_key_message(item.key(), known);
   return std::nullopt;
+}
+
+std::size_t json_depth(const nlohmann::json& j) {
+  std::size_t deepest = 0;
+  std::vector<std::pair<const nlohmann::json*, std::size_t>> todo = {{&j, 1}};
+  while (!todo.empty()) {
+    const auto [node, depth] = todo.back();
+    todo.pop_back();
+    deepest = std::max(deepest, depth);
+    if (node->is_structured())
+      for (const auto& child : *node) todo.emplace_back(&child, depth + 1);
+  }
+  return deepest;
 }
 
 std::string one_line(std::string_view text, std::size_t max_chars) {

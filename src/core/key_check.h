@@ -30,6 +30,12 @@ std::string unknown_key_message(std::string_view key, const std::vector<std::str
 // (or j is not an object: its type is the caller's to check).
 std::optional<std::string> unknown_key_in(const nlohmann::json& j, const std::vector<std::string_view>& known);
 
+// How deeply j nests (a scalar is 1), counted without recursion. nlohmann::json parses any depth,
+// but copying or writing a value recurses: a 200 000-deep array overflows the stack there.
+std::size_t json_depth(const nlohmann::json& j);
+// Deeper than any of the project's files (they nest at most 6 levels): readers refuse more.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
 // text on one line for a message: control characters as \n, \t, \xHH; more than max_chars
 // shortened with "...".
 std::string one_line(std::string_view text, std::size_t max_chars = 120);

@@ -24,6 +24,8 @@ nlohmann::json load_objects(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
     throw SceneError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   }
+  if (core::json_depth(catalogue) > core::kMaxJsonDepth)
+    throw SceneError(path + ": nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");
   try {
     check_keys(catalogue, {"comment", "objects"}, "catalogue");
   } catch (const SceneError& e) {

@@ -191,6 +191,8 @@ SceneDescription parse_scene(const std::string& text, const std::string& source,
   } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
     throw SceneError(source + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   }
+  if (core::json_depth(j) > core::kMaxJsonDepth)
+    throw SceneError(source + ": nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");
   try {
     SceneDescription s;
     s.source_path = source;

@@ -36,6 +36,13 @@ TEST(UnknownKeyIn, FindsTheFirstUnknownKeyOfAnObject) {
   EXPECT_EQ(unknown_key_in(nlohmann::json::array(), {"steps"}), std::nullopt);
 }
 
+TEST(JsonDepth, CountsNestingWithoutRecursion) {
+  EXPECT_EQ(json_depth(nlohmann::json(3)), 1u);
+  EXPECT_EQ(json_depth(nlohmann::json::parse(R"({"a": [1, {"b": []}]})")), 4u);
+  const std::size_t deep = 300000;   // recursing this deep would overflow the stack
+  EXPECT_EQ(json_depth(nlohmann::json::parse(std::string(deep, '[') + std::string(deep, ']'))), deep);
+}
+
 TEST(OneLine, EscapesControlCharactersAndShortensLongText) {
   EXPECT_EQ(one_line("a\nb\tc\x01"), "a\\nb\\tc\\x01");
   EXPECT_EQ(one_line(std::string(500, 'x'), 10), std::string(10, 'x') + "...");

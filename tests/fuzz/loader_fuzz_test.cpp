@@ -251,6 +251,52 @@ TEST(LoaderFuzz, DatasetMetadataFiles) {
   c.report();
 }
 
+// Nesting far beyond what the mutations use (they stay cheap): the parsers must not recurse
+// into a stack overflow anywhere a value is copied, checked or written back.
+TEST(LoaderFuzz, VeryDeepNestingIsAnErrorOrLoadsButNeverOverflowsTheStack) {
+  constexpr int kDepth = 200000;
+  const std::string deep = std::string(kDepth, '[') + std::string(kDepth, ']');
+  ScratchDir tmp;
+  Campaign c("deep nesting", 1);
+  for (const std::string& scene :
+       {R"({"name":"t","objects":)" + deep + "}",
+        R"({"name":"t","objects":[{"name":"a","label":"a","pos":[0,0,0],"parts":[{"type":"box","size":)" + deep + "}]}]}"})
+    c.run(scene, "fuzz/deep.json", [&] { sim::parse_scene(scene, "fuzz/deep.json", 0); });
+  {
+    const DataDirOverride data(tmp.path());
+    const std::string catalogue = R"({"objects":{"mug":{"parts":)" + deep + "}}}";
+    write_text(tmp.file("models/held_objects.json"), catalogue);
+    c.run(catalogue, tmp.file("models/held_objects.json"), [&] { sim::load_held_object("mug"); });
+  }
+  const fs::path dataset = fs::path(tmp.path()) / "dataset";
+  write_small_dataset(dataset);
+  const std::string meta = R"({"format":"semsafe-rgbd-1","frames":2,"settings":)" + deep + "}";
+  write_text((dataset / "dataset.json").string(), meta);
+  c.run(meta, dataset.string(), [&] { perception::RgbdDataset::open(dataset.string()); });
+  for (const char* section : {"robot", "filter", "teleop", "episode", "pipeline"}) {
+    json base = full_config();
+    base[section] = "\x01";
+    std::string text = base.dump();
+    text.replace(text.find("\"\\u0001\""), 8, deep);
+    write_text(tmp.file("run.json"), text);
+    c.run(text, tmp.file("run.json"), [&] {
+      runner::EpisodeConfig config;
+      runner::apply_config_file(tmp.file("run.json"), config);
+    });
+  }
+  json base = full_config();
+  base["pipeline"]["llm"]["cache"] = "\x01";
+  std::string text = base.dump();
+  text.replace(text.find("\"\\u0001\""), 8, deep);
+  write_text(tmp.file("run.json"), text);
+  c.run(text, tmp.file("run.json"), [&] {
+    runner::EpisodeConfig config;
+    runner::apply_config_file(tmp.file("run.json"), config);
+    (void)runner::to_json(config).dump();
+  });
+  c.report();
+}
+
 // The answer parsers return a verdict rather than throw; the fuzz asks only that they never crash
 // and never throw anything but a std::exception (llm/synth is not this test's to change).
 TEST(LoaderFuzz, LlmAnswers) {
@@ -297,6 +343,17 @@ TEST(LoaderFuzz, LlmAnswers) {
       ++thrown;
     } catch (...) {
       ADD_FAILURE() << "answer mutation " << tried << " (" << m.last() << ") threw a non-std exception";
+    }
+  }
+  for (const std::size_t depth : {1000u, 200000u}) {   // far deeper than the mutations go
+    const std::string deep = R"({"scene_object":"laptop","relation":"above","unsafe":)" + std::string(depth, '[') +
+                             std::string(depth, ']') + "}";
+    ++tried;
+    try {
+      EXPECT_FALSE(llm::validate_binary_answer(deep, pair).valid);
+      EXPECT_FALSE(llm::validate_full_answer(deep, full).valid);
+    } catch (const std::exception&) {
+      ++thrown;
     }
   }
   std::cout << "[ fuzz ] llm answers: " << tried << " mutations tried, " << valid << " valid, " << thrown
