@@ -71,12 +71,18 @@ std::string Mutator::mutate_json(json j) {
       break;
     case 1:   // duplicate: an object member under a near name, an array element twice
       if (node.is_object() && !node.empty()) {
-        auto it = node.begin();
-        std::advance(it, static_cast<long>(below(node.size())));
-        std::string key = it.key();
-        if (!key.empty()) key[below(key.size())] ^= 0x20;
-        node[key + (below(2) ? "" : "_")] = it.value();
-        last_ = "json: duplicate a member of " + where;
+        // The same key twice, as text (a tree cannot hold it), the copy with another value.
+        const std::size_t twice = below(node.size());
+        token = "{";
+        std::size_t k = 0;
+        for (const auto& item : node.items()) {
+          const std::string member = json(item.key()).dump() + ":";
+          token += (k ? "," : "") + member + item.value().dump();
+          if (k++ == twice) token += "," + member + (below(2) ? item.value().dump() : std::string("null"));
+        }
+        token += "}";
+        node = kPlaceholder;
+        last_ = "json: a key twice in " + where;
       } else if (node.is_array() && !node.empty()) {
         node.push_back(node[below(node.size())]);
         last_ = "json: duplicate an element of " + where;
