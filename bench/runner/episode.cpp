@@ -159,7 +159,7 @@ FilterMode parse_filter_mode(const std::string& s) {
 
 nlohmann::json read_config_json(const std::string& path) {
   try {
-    nlohmann::json j = nlohmann::json::parse(core::read_text_file(path));
+    nlohmann::json j = core::parse_json_strict(core::read_text_file(path));
     if (core::json_depth(j) > core::kMaxJsonDepth)
       throw robot::ConfigError(path + ": nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");
     return j;
@@ -167,6 +167,8 @@ nlohmann::json read_config_json(const std::string& path) {
     throw robot::ConfigError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   } catch (const core::IoError& e) {
     throw robot::ConfigError(e.what());
+  } catch (const core::DuplicateKeyError& e) {
+    throw robot::ConfigError(path + ": " + e.what());
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 #include <utility>
 
 namespace semsafe::core {
@@ -68,6 +69,19 @@ std::optional<std::string> unknown_key_in(const nlohmann::json& j, const std::ve
     if (std::find(known.begin(), known.end(), std::string_view(item.key())) == known.end())
       return unknown_key_message(item.key(), known);
   return std::nullopt;
+}
+
+nlohmann::json parse_json_strict(const std::string& text) {
+  std::vector<std::set<std::string>> open_objects;   // the keys seen so far, innermost last
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) open_objects.emplace_back();
+    else if (event == Event::object_end && !open_objects.empty()) open_objects.pop_back();
+    else if (event == Event::key && !open_objects.empty() && !open_objects.back().insert(parsed.get<std::string>()).second)
+      throw DuplicateKeyError("key '" + one_line(parsed.get<std::string>(), 60) + "' appears twice in one object");
+    return true;
+  };
+  return nlohmann::json::parse(text, check);
 }
 
 std::size_t json_depth(const nlohmann::json& j) {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,12 @@ std::string unknown_key_message(std::string_view key, const std::vector<std::str
 // The message for the first key of object j that is not in known; nullopt when all are known
 // (or j is not an object: its type is the caller's to check).
 std::optional<std::string> unknown_key_in(const nlohmann::json& j, const std::vector<std::string_view>& known);
+
+// nlohmann::json::parse, except that a key written twice in one object is an error (the parser
+// would silently keep the last value): throws DuplicateKeyError("key 'steps' appears twice in one
+// object"), and nlohmann's exceptions for text that is not JSON.
+struct DuplicateKeyError : std::runtime_error { using std::runtime_error::runtime_error; };
+nlohmann::json parse_json_strict(const std::string& text);
 
 // How deeply j nests (a scalar is 1), counted without recursion. nlohmann::json parses any depth,
 // but copying or writing a value recurses: a 200 000-deep array overflows the stack there.

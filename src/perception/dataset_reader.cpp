@@ -29,12 +29,14 @@ json read_json(const std::string& path) {
     throw DatasetError(e.what());
   }
   try {
-    json j = json::parse(text);
+    json j = core::parse_json_strict(text);
     if (core::json_depth(j) > core::kMaxJsonDepth)
       throw DatasetError(path + ": nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");
     return j;
   } catch (const json::exception& e) {
     throw DatasetError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
+  } catch (const core::DuplicateKeyError& e) {
+    throw DatasetError(path + ": " + e.what());
   }
 }
 

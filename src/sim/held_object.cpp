@@ -18,9 +18,11 @@ std::string catalogue_path() { return models_dir() + "/held_objects.json"; }
 nlohmann::json load_objects(const std::string& path) {
   nlohmann::json catalogue;
   try {
-    catalogue = nlohmann::json::parse(core::read_text_file(path));
+    catalogue = core::parse_json_strict(core::read_text_file(path));
   } catch (const core::IoError& e) {
     throw SceneError(e.what());
+  } catch (const core::DuplicateKeyError& e) {
+    throw SceneError(path + ": " + e.what());
   } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
     throw SceneError(path + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
   }

@@ -187,9 +187,11 @@ std::vector<std::string> list_scenes() {
 SceneDescription parse_scene(const std::string& text, const std::string& source, std::uint64_t seed) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
+    j = core::parse_json_strict(text);
   } catch (const nlohmann::json::exception& e) {   // parse_error, and out_of_range for 1e999
     throw SceneError(source + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
+  } catch (const core::DuplicateKeyError& e) {
+    throw SceneError(source + ": " + e.what());
   }
   if (core::json_depth(j) > core::kMaxJsonDepth)
     throw SceneError(source + ": nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");

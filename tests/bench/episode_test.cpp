@@ -235,6 +235,10 @@ TEST(EpisodeConfigErrors, UnknownKeysInEverySectionGetTheClosestKnownKey) {
             "filter: filter settings: unknown key dt (did you mean 'dt_s'?)");
 }
 
+TEST(EpisodeConfigErrors, AKeyWrittenTwiceIsRefusedNotSilentlyTheLastOne) {
+  EXPECT_EQ(config_error(R"({"episode": {"steps": 10, "steps": 20}})"), "key 'steps' appears twice in one object");
+}
+
 TEST(EpisodeConfigErrors, ANumberJsonCannotHoldNamesTheFile) {
   EXPECT_EQ(config_error(R"({"episode": {"steps": 1e999}})").rfind("not valid JSON", 0), 0u);
 }

@@ -36,6 +36,17 @@ TEST(UnknownKeyIn, FindsTheFirstUnknownKeyOfAnObject) {
   EXPECT_EQ(unknown_key_in(nlohmann::json::array(), {"steps"}), std::nullopt);
 }
 
+TEST(ParseJsonStrict, AKeyWrittenTwiceInOneObjectIsAnErrorNotTheLastValue) {
+  EXPECT_EQ(parse_json_strict(R"({"a": {"steps": 1}, "b": {"steps": 2}})")["b"]["steps"], 2);
+  try {
+    parse_json_strict(R"({"episode": {"steps": 10, "log_steps": true, "steps": 20}})");
+    FAIL() << "the duplicate was accepted";
+  } catch (const DuplicateKeyError& e) {
+    EXPECT_STREQ(e.what(), "key 'steps' appears twice in one object");
+  }
+  EXPECT_THROW(parse_json_strict("{\"a\": "), nlohmann::json::parse_error);
+}
+
 TEST(JsonDepth, CountsNestingWithoutRecursion) {
   EXPECT_EQ(json_depth(nlohmann::json(3)), 1u);
   EXPECT_EQ(json_depth(nlohmann::json::parse(R"({"a": [1, {"b": []}]})")), 4u);

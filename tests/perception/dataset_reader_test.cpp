@@ -171,6 +171,12 @@ TEST(DatasetReader, NonWholeOrOutOfRangeCountsAndSizesAreRefusedNotTruncated) {
   EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "intrinsics.json: \"width\" must be a whole number in [1, 8192]"));
 }
 
+TEST(DatasetReader, AKeyWrittenTwiceIsAnError) {
+  SmallDataset d("twice");
+  testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":4,"frames":3})");
+  EXPECT_TRUE(contains(error_of([&] { RgbdDataset::open(d.dir.str()); }), "dataset.json: key 'frames' appears twice in one object"));
+}
+
 TEST(DatasetReader, ASeedOrSceneOfTheWrongTypeIsAnErrorNotTheNominalLayout) {
   SmallDataset d("seed_type");
   testing::write_text(d.dir.path / "dataset.json", R"({"format":"semsafe-rgbd-1","frames":4,"scene_seed":-3})");

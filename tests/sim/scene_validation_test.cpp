@@ -68,6 +68,15 @@ TEST(SceneValidation, UnknownKeysAnywhereAreRefusedWithTheClosestKnownKey) {
   expect_error(j, "workspace: unknown key 'maximum'");
 }
 
+TEST(SceneValidation, AKeyWrittenTwiceIsRefusedNotSilentlyTheLastOne) {
+  try {
+    parse_scene(R"({"name":"t","name":"u","objects":[]})", "scenes/twice.json", 0);
+    FAIL() << "the duplicate was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "scenes/twice.json: key 'name' appears twice in one object");
+  }
+}
+
 TEST(SceneValidation, ANumberJsonCannotHoldNamesTheFile) {
   const std::string text = R"({"name":"t","objects":[{"name":"a","label":"a","pos":[1e999,0,0],"parts":[{"type":"sphere","size":[0.1]}]}]})";
   try {
