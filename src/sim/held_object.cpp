@@ -75,8 +75,14 @@ HeldObject load_held_object(const std::string& name) {
   const auto objects = load_objects(path);
   if (!objects.contains(name)) {
     std::string known = "none";
-    for (const auto& [n, v] : objects.items()) known += ", " + n;
-    throw SceneError(path + ": unknown held object '" + core::one_line(name, 60) + "' (known: " + core::one_line(known, 400) + ")");
+    std::vector<std::string> names;
+    for (const auto& [n, v] : objects.items()) {
+      known += ", " + n;
+      names.push_back(n);
+    }
+    const std::string guess = core::did_you_mean(name, {names.begin(), names.end()});
+    throw SceneError(path + ": unknown held object '" + core::one_line(name, 60) + "'" + guess + " (known: " +
+                     core::one_line(known, 400) + ")");
   }
   try {
     return parse_held_object(objects[name], name, path);

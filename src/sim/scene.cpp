@@ -256,9 +256,11 @@ SceneDescription load_scene(const std::string& name_or_path, std::uint64_t seed)
                        fs::path(name_or_path).extension() == ".json";
   const std::string path = is_path ? name_or_path : scenes_dir() + "/" + name_or_path + ".json";
   if (!is_path && !fs::exists(path)) {
+    const std::vector<std::string> names = list_scenes();
     std::string known;
-    for (const auto& n : list_scenes()) known += (known.empty() ? "" : ", ") + n;
-    throw SceneError("unknown scene '" + name_or_path + "' (known: " + known + ")");
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    const std::string guess = core::did_you_mean(name_or_path, {names.begin(), names.end()});
+    throw SceneError("unknown scene '" + core::one_line(name_or_path, 60) + "'" + guess + " (known: " + known + ")");
   }
   std::string text;
   try {

@@ -116,6 +116,22 @@ TEST_F(Catalogue, ListingABadCatalogueIsAnErrorNamingItNotAJsonException) {
   }
 }
 
+TEST(HeldCatalogue, AMistypedNameGetsTheClosestKnownOne) {
+  try {
+    load_held_object("cup of watr");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown held object 'cup of watr' (did you mean 'cup of water'?)"), std::string::npos)
+        << e.what();
+  }
+  try {
+    load_scene("kitchn");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown scene 'kitchn' (did you mean 'kitchen'?)"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HeldCatalogue, TheRepositoryCatalogueIsWithinTheLimits) {
   for (const auto& name : list_held_objects()) EXPECT_NO_THROW(load_held_object(name)) << name;
 }
