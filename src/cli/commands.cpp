@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/hash.h"
+#include "render/dataset.h"
 
 namespace semsafe::cli {
 namespace {
@@ -54,9 +55,9 @@ CLI::Validator finite_range(double lo, double hi) {
 
 void add_pose_noise_options(CLI::App* cmd, double& pose_noise_m, double& pose_noise_deg) {
   cmd->add_option("--pose-noise-m", pose_noise_m, "Std. dev. of written camera position noise (m, 0 to 0.1)")
-      ->check(finite_range(0.0, 0.1));
+      ->check(finite_range(0.0, render::kMaxPoseNoiseM));
   cmd->add_option("--pose-noise-deg", pose_noise_deg, "Std. dev. of written camera rotation noise (deg, 0 to 10)")
-      ->check(finite_range(0.0, 10.0));
+      ->check(finite_range(0.0, render::kMaxPoseNoiseDeg));
 }
 
 CLI::App& bench_command(CLI::App& app) {

@@ -30,6 +30,12 @@ struct RenderSettings {
   bool shadows = true;                     // in the colour images (see Renderer::set_shadows)
 };
 
+// The largest camera-pose noise a scan may be given (standard deviations): a SLAM or motion-capture
+// pose is off by millimetres to centimetres and a fraction of a degree; beyond 10 cm or 10 degrees
+// the frames no longer describe one scene. Checked by the CLI and the pipeline configuration.
+inline constexpr double kMaxPoseNoiseM = 0.1;
+inline constexpr double kMaxPoseNoiseDeg = 10.0;
+
 // The settings of a scan at size width x height: depth noise and the given camera-pose noise when
 // `noise`, none otherwise; `seed` seeds the noise.
 RenderSettings scan_settings(int width, int height, int frames, std::uint64_t seed, bool noise, double pose_noise_m,
