@@ -266,26 +266,10 @@ TEST(AnswerTranscripts, EmptyChoicesOnceAreRetriedByTheClientAndAlwaysFallBackAs
   EXPECT_NE(r.context.warnings[0].find("cause: transport"), std::string::npos) << r.context.warnings[0];
 }
 
-// Answers each distinct prompt with `yes_votes` yes and the rest no, whatever the arrival order.
-testing::Responder split_votes(int yes_votes) {
-  auto counts = std::make_shared<std::map<std::string, int>>();
-  auto mutex = std::make_shared<std::mutex>();
-  return [=](const FakeRequest& r) {
-    const json q = testing::final_request(r);
-    int n;
-    {
-      std::lock_guard<std::mutex> lock(*mutex);
-      n = (*counts)[q.dump()]++;
-    }
-    const bool yes = n < yes_votes;
-    return testing::chat_reply(testing::oracle_answer(q, [yes](auto&&...) { return yes; }));
-  };
-}
-
 TEST(AnswerTranscripts, ATieIsCountedAsATieAndTheCountsTravelInTheContextFile) {
   VotingOptions o = options(Strategy::kMulti);
   o.votes = 2;
-  const auto r = synthesize(split_votes(1), o);
+  const auto r = synthesize(testing::split_votes_responder(1), o);
   const int decisions_total = 2 * (context::kNumSpatialRelations + 1) + 1;
   EXPECT_EQ(r.stats.fallback_causes.tie, decisions_total);
   EXPECT_EQ(r.stats.fallback_causes.total(), decisions_total);

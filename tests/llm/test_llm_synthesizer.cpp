@@ -77,29 +77,13 @@ TEST(LlmSynthesizer, VotesAreDistinctSamplesOfOnePrompt) {
   EXPECT_EQ(seeds.size(), 5u);
 }
 
-// Answers each distinct prompt with `yes_votes` yes and the rest no, whatever the arrival order.
-testing::Responder split_votes(int yes_votes) {
-  auto counts = std::make_shared<std::map<std::string, int>>();
-  auto mutex = std::make_shared<std::mutex>();
-  return [=](const FakeRequest& r) {
-    const json q = testing::final_request(r);
-    int n;
-    {
-      std::lock_guard<std::mutex> lock(*mutex);
-      n = (*counts)[q.dump()]++;
-    }
-    const bool yes = n < yes_votes;
-    return testing::chat_reply(testing::oracle_answer(q, [yes](auto&&...) { return yes; }));
-  };
-}
-
 TEST(LlmSynthesizer, MajorityOfVotesDecides) {
-  FakeOpenAiServer server(split_votes(3));
+  FakeOpenAiServer server(testing::split_votes_responder(3));
   auto s = synthesizer(server.base_url(), Strategy::kMulti, 5);
   const auto r = s->synthesize({"knife", {"balloon"}, ""});
   EXPECT_EQ(relations_of(r.context, "balloon"), context::kNumSpatialRelations);   // 3 of 5 said unsafe
   EXPECT_EQ(r.context.fallback_count(), 0);
-  server.set_responder(split_votes(2));
+  server.set_responder(testing::split_votes_responder(2));
   const auto r2 = s->synthesize({"knife", {"balloon"}, ""});
   EXPECT_EQ(relations_of(r2.context, "balloon"), 0);   // 3 of 5 said safe
   EXPECT_FALSE(r2.context.has_caution("balloon"));
@@ -107,7 +91,7 @@ TEST(LlmSynthesizer, MajorityOfVotesDecides) {
 }
 
 TEST(LlmSynthesizer, TieIsDecidedConservativelyAndNamedInAWarning) {
-  FakeOpenAiServer server(split_votes(2));
+  FakeOpenAiServer server(testing::split_votes_responder(2));
   auto s = synthesizer(server.base_url(), Strategy::kMulti, 4);
   const auto r = s->synthesize({"knife", {"balloon"}, ""});
   EXPECT_EQ(relations_of(r.context, "balloon"), context::kNumSpatialRelations);

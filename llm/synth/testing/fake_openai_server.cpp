@@ -7,6 +7,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <mutex>
+#include <memory>
+#include <map>
 #include <chrono>
 #include <stdexcept>
 
@@ -152,6 +155,21 @@ Responder oracle_responder(Oracle oracle, int delay_ms) {
     FakeReply reply = chat_reply(oracle_answer(final_request(r), oracle));
     reply.delay_ms = delay_ms;
     return reply;
+  };
+}
+
+Responder split_votes_responder(int yes_votes) {
+  auto counts = std::make_shared<std::map<std::string, int>>();
+  auto mutex = std::make_shared<std::mutex>();
+  return [=](const FakeRequest& r) {
+    const nlohmann::json q = final_request(r);
+    int n;
+    {
+      std::lock_guard<std::mutex> lock(*mutex);
+      n = (*counts)[q.dump()]++;
+    }
+    const bool yes = n < yes_votes;
+    return chat_reply(oracle_answer(q, [yes](auto&&...) { return yes; }));
   };
 }
 

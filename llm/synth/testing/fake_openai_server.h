@@ -86,6 +86,10 @@ std::string oracle_answer(const nlohmann::json& request, const Oracle& oracle);
 // A responder answering every request through the oracle after delay_ms.
 Responder oracle_responder(Oracle oracle, int delay_ms = 0);
 
+// A responder answering each distinct prompt "yes" (by the oracle's schema) its first `yes_votes`
+// times and "no" after, whatever the order requests arrive in: k votes split yes_votes : k - yes_votes.
+Responder split_votes_responder(int yes_votes);
+
 // A port on 127.0.0.1 that nothing listens on (bound, then closed).
 int closed_port();
 
