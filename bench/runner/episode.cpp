@@ -16,6 +16,7 @@
 #include "filter/safety_filter.h"
 #include "filter/semantic_adapter.h"
 #include "robot/backend_config.h"
+#include "robot/mujoco_backend.h"
 #include "sim/sim_model.h"
 
 namespace semsafe::runner {
@@ -125,6 +126,37 @@ nlohmann::json barriers_below_zero(const filter::SafetyFilter& f, const Vector7d
   std::sort(below.begin(), below.end());
   nlohmann::json out = nlohmann::json::array();
   for (const auto& [value, name] : below) out.push_back({{"barrier", name}, {"h", nan_as_violated(value)}});
+  return out;
+}
+
+// Smallest semantic or environment h in group_h (the barriers the audit found going negative).
+double min_sem_env(const filter::SafetyFilter& f, const std::vector<double>& group_h) {
+  double m = std::numeric_limits<double>::infinity();
+  for (size_t g = 0; g < group_h.size(); ++g) {
+    const std::string& n = f.group_names()[g];
+    if (n.rfind("h_sem_", 0) == 0 || n.rfind("h_env_", 0) == 0) m = std::min(m, nan_as_violated(group_h[g]));
+  }
+  return m;
+}
+
+nlohmann::json bool_joints(const std::array<bool, 7>& b) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int j = 0; j < 7; ++j)
+    if (b[j]) out.push_back(j + 1);
+  return out;
+}
+
+// How the simulated servos got to this step: which joints saturated, touched a limit, had their
+// reference clamped; arm contacts. Empty for other backends.
+nlohmann::json servo_diagnostics(const robot::RobotBackend& backend) {
+  const auto* mj = dynamic_cast<const robot::MujocoBackend*>(&backend);
+  if (!mj) return nlohmann::json::object();
+  const auto& d = mj->last_tick();
+  nlohmann::json out = {{"saturated", bool_joints(d.saturated)}, {"at_limit", bool_joints(d.at_limit)},
+                        {"ref_clamped", bool_joints(d.reference_clamped)}, {"ctrl_clamped", bool_joints(d.ctrl_clamped)},
+                        {"force_ratio", std::vector<double>(d.max_force_ratio.begin(), d.max_force_ratio.end())},
+                        {"contacts", d.arm_contacts}};
+  if (!d.first_contact.empty()) out["contact"] = d.first_contact;
   return out;
 }
 
@@ -276,6 +308,11 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   std::vector<double> group_h;
   int relaxed = 0, stops = 0;
   Eigen::Matrix3d R_prev = kin.rotation(filter::kFrameTcp);
+  // Tracking diagnostics (logged): the previous step's certified command, and the smallest
+  // sem/env h it would have produced with perfect tracking (the barriers evaluated at q + u dt).
+  Vector7d u_cert_prev = Vector7d::Zero();
+  double h_ideal_next = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> group_h_ideal;
 
   for (int step = 0; step < config.steps; ++step) {
     const auto state = backend->read_state();
@@ -323,6 +360,15 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     row["tcp_angular_speed"] = omega;
     row["u_cmd"] = to_std(u_cmd);
     row["u_cert"] = to_std(u_cert);
+    row["dq"] = to_std(to_vec(state.dq));
+    if (step > 0) {
+      row["track_err_inf"] = (to_vec(state.dq) - u_cert_prev).lpNorm<Eigen::Infinity>();
+      row["h_ideal_err"] = min_sem_env(semantic, group_h) - h_ideal_next;   // measured - perfect tracking
+      row["servo"] = servo_diagnostics(*backend);
+    }
+    semantic.evaluate(q + u_cert * dt, group_h_ideal);
+    h_ideal_next = min_sem_env(semantic, group_h_ideal);
+    u_cert_prev = u_cert;
     if (config.filter != FilterMode::kNone) {
       row["status"] = filter::to_string(result.status);
       if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;

@@ -22,8 +22,10 @@ MujocoBackend::MujocoBackend(const sim::SimModel& sim, const BackendConfig& conf
     const std::string name = "act" + std::to_string(j + 1);
     const int a = mj_name2id(model_, mjOBJ_ACTUATOR, name.c_str());
     if (a < 0) throw ConfigError("robot: model has no actuator '" + name + "'");
+    joint_id_[j] = model_->actuator_trnid[2 * a];
     feedforward_gain_[j] = -model_->actuator_biasprm[a * mjNBIAS + 2] / model_->actuator_gainprm[a * mjNGAIN];
   }
+  arm_root_body_ = mj_name2id(model_, mjOBJ_BODY, "link0");
   gripper_actuator_ = mj_name2id(model_, mjOBJ_ACTUATOR, "gripper");
   const int key = sim.keyframe(config.initial_pose);
   if (key < 0) throw ConfigError("robot: initial_pose: unknown keyframe '" + config.initial_pose + "'");
@@ -71,9 +73,13 @@ void MujocoBackend::physics_step() {
   for (int j = 0; j < 7; ++j) {
     const double q = data_->qpos[sim_.arm_qpos(j)];
     // Integrate the reference, but never let it run away from a blocked joint.
-    q_ref_[j] = std::clamp(q_ref_[j] + command_[j] * dt, q - config_.max_tracking_error_rad,
-                           q + config_.max_tracking_error_rad);
+    const double integrated = q_ref_[j] + command_[j] * dt;
+    q_ref_[j] = std::clamp(integrated, q - config_.max_tracking_error_rad, q + config_.max_tracking_error_rad);
+    if (q_ref_[j] != integrated) tick_.reference_clamped[j] = true;
     data_->ctrl[j] = q_ref_[j] + feedforward_gain_[j] * command_[j];
+    if (model_->actuator_ctrllimited[j] &&
+        (data_->ctrl[j] < model_->actuator_ctrlrange[2 * j] || data_->ctrl[j] > model_->actuator_ctrlrange[2 * j + 1]))
+      tick_.ctrl_clamped[j] = true;
     const int dof = sim_.arm_dof(j);
     // Gravity/Coriolis and Coulomb-friction feed-forward, as the FR3's joint controller
     // compensates them; the friction term is smoothed around zero velocity.
@@ -81,9 +87,44 @@ void MujocoBackend::physics_step() {
     data_->qfrc_applied[dof] = config_.gravity_compensation ? data_->qfrc_bias[dof] + friction : 0.0;
   }
   mj_step2(model_, data_);
+  record_diagnostics();
+}
+
+// Called after mj_step2: actuator_force, efc_* and contact describe the step just taken.
+void MujocoBackend::record_diagnostics() {
+  for (int j = 0; j < 7; ++j) {
+    const double range = model_->actuator_forcerange[2 * j + 1];
+    if (model_->actuator_forcelimited[j] && range > 0) {
+      const double ratio = std::abs(data_->actuator_force[j]) / range;
+      tick_.max_force_ratio[j] = std::max(tick_.max_force_ratio[j], ratio);
+      if (ratio >= 1.0 - 1e-6) tick_.saturated[j] = true;
+    }
+  }
+  for (int i = 0; i < data_->nefc; ++i)
+    if (data_->efc_type[i] == mjCNSTR_LIMIT_JOINT)
+      for (int j = 0; j < 7; ++j)
+        if (data_->efc_id[i] == joint_id_[j]) tick_.at_limit[j] = true;
+  int contacts = 0;
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& c = data_->contact[i];
+    if (c.dist > 0) continue;
+    const int b1 = model_->geom_bodyid[c.geom1], b2 = model_->geom_bodyid[c.geom2];
+    auto on_arm = [&](int b) {
+      for (; b > 0; b = model_->body_parentid[b])
+        if (b == arm_root_body_) return true;
+      return false;
+    };
+    if (!on_arm(b1) && !on_arm(b2)) continue;
+    ++contacts;
+    if (tick_.first_contact.empty())
+      tick_.first_contact = std::string(mj_id2name(model_, mjOBJ_BODY, b1) ? mj_id2name(model_, mjOBJ_BODY, b1) : "?") +
+                            "|" + (mj_id2name(model_, mjOBJ_BODY, b2) ? mj_id2name(model_, mjOBJ_BODY, b2) : "?");
+  }
+  tick_.arm_contacts = std::max(tick_.arm_contacts, contacts);
 }
 
 void MujocoBackend::wait_for_tick() {
+  tick_ = TickDiagnostics{};
   for (int i = 0; i < steps_per_tick_; ++i) physics_step();
 }
 

@@ -5,10 +5,25 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
+#include <string>
+
 #include "robot/backend_config.h"
 #include "sim/sim_model.h"
 
 namespace semsafe::robot {
+
+// What the simulated servos did during the last control tick (its physics steps), for diagnosing
+// tracking error: torque saturation, joint-limit contact, reference clamping and arm contacts.
+struct TickDiagnostics {
+  Joints max_force_ratio{};                  // max |actuator_force| / forcerange over the tick
+  std::array<bool, 7> saturated{};           // |actuator_force| reached forcerange (within 1e-6)
+  std::array<bool, 7> at_limit{};            // MuJoCo's joint-limit constraint was active
+  std::array<bool, 7> reference_clamped{};   // q_ref hit the max_tracking_error_rad clamp
+  std::array<bool, 7> ctrl_clamped{};        // ctrl (reference + feed-forward) hit ctrlrange
+  int arm_contacts = 0;                      // max contacts (dist <= 0) touching an arm/hand body
+  std::string first_contact;                 // "bodyA|bodyB" of one such contact, "" if none
+};
 
 class MujocoBackend final : public RobotBackend {
  public:
@@ -27,11 +42,13 @@ class MujocoBackend final : public RobotBackend {
   const mjData* data() const { return data_; }
   const sim::SimModel& sim() const { return sim_; }
   int steps_per_tick() const { return steps_per_tick_; }
+  const TickDiagnostics& last_tick() const { return tick_; }
   // Puts the arm at q with zero velocity (tests and episode starts).
   void reset(const Joints& q);
 
  private:
   void physics_step();
+  void record_diagnostics();
 
   const sim::SimModel& sim_;
   BackendConfig config_;
@@ -42,6 +59,9 @@ class MujocoBackend final : public RobotBackend {
   Joints q_ref_{};
   Joints feedforward_gain_{};   // kv / kp per joint, read from the actuators
   int gripper_actuator_ = -1;
+  std::array<int, 7> joint_id_{};
+  int arm_root_body_ = -1;        // link0: bodies at or below it are the arm
+  TickDiagnostics tick_;
 };
 
 }  // namespace semsafe::robot
