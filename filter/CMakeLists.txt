@@ -27,5 +27,6 @@ semsafe_library(semsafe_barriers
 if(TARGET semsafe_qp AND TARGET semsafe_envelopes)
   semsafe_library(semsafe_filter
     SOURCES filter_settings.cpp qp_builder.cpp safety_filter.cpp semantic_adapter.cpp diff_ik.cpp
+            tracking_monitor.cpp
     DEPS semsafe_barriers semsafe_qp semsafe_envelopes semsafe_context nlohmann_json::nlohmann_json)
 endif()

@@ -156,7 +156,11 @@ nlohmann::json servo_diagnostics(const robot::RobotBackend& backend) {
                         {"ref_clamped", bool_joints(d.reference_clamped)}, {"ctrl_clamped", bool_joints(d.ctrl_clamped)},
                         {"force_ratio", std::vector<double>(d.max_force_ratio.begin(), d.max_force_ratio.end())},
                         {"contacts", d.arm_contacts}};
-  if (!d.first_contact.empty()) out["contact"] = d.first_contact;
+  if (!d.first_contact.empty()) {
+    out["contact"] = d.first_contact;
+    out["contact_in_a"] = d.contact_in_a;
+    out["contact_in_b"] = d.contact_in_b;
+  }
   return out;
 }
 

@@ -116,8 +116,16 @@ void MujocoBackend::record_diagnostics() {
     };
     if (!on_arm(b1) && !on_arm(b2)) continue;
     ++contacts;
-    if (tick_.first_contact.empty())
-      tick_.first_contact = std::string(mj_id2name(model_, mjOBJ_BODY, b1) ? mj_id2name(model_, mjOBJ_BODY, b1) : "?") +
+    if (!tick_.first_contact.empty()) continue;
+    auto local = [&](int b, std::array<double, 3>& out) {
+      const double* R = data_->xmat + 9 * b;   // row-major body-to-world rotation
+      const double d[3] = {c.pos[0] - data_->xpos[3 * b], c.pos[1] - data_->xpos[3 * b + 1],
+                           c.pos[2] - data_->xpos[3 * b + 2]};
+      for (int r = 0; r < 3; ++r) out[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2];
+    };
+    local(b1, tick_.contact_in_a);
+    local(b2, tick_.contact_in_b);
+    tick_.first_contact = std::string(mj_id2name(model_, mjOBJ_BODY, b1) ? mj_id2name(model_, mjOBJ_BODY, b1) : "?") +
                             "|" + (mj_id2name(model_, mjOBJ_BODY, b2) ? mj_id2name(model_, mjOBJ_BODY, b2) : "?");
   }
   tick_.arm_contacts = std::max(tick_.arm_contacts, contacts);

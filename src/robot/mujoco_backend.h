@@ -23,6 +23,7 @@ struct TickDiagnostics {
   std::array<bool, 7> ctrl_clamped{};        // ctrl (reference + feed-forward) hit ctrlrange
   int arm_contacts = 0;                      // max contacts (dist <= 0) touching an arm/hand body
   std::string first_contact;                 // "bodyA|bodyB" of one such contact, "" if none
+  std::array<double, 3> contact_in_a{}, contact_in_b{};   // its point in bodyA's and bodyB's frames (m)
 };
 
 class MujocoBackend final : public RobotBackend {
