@@ -15,6 +15,7 @@
 #include "core/io.h"
 #include "filter/safety_filter.h"
 #include "filter/semantic_adapter.h"
+#include "filter/tracking_monitor.h"
 #include "robot/backend_config.h"
 #include "robot/mujoco_backend.h"
 #include "sim/sim_model.h"
@@ -317,6 +318,13 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   Vector7d u_cert_prev = Vector7d::Zero();
   double h_ideal_next = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> group_h_ideal;
+  // The tracking monitor (filter/tracking_monitor.h) guards every filtered run: it latches on the
+  // first departure and the loop then decelerates to a stop and stays stopped.
+  std::optional<filter::TrackingMonitor> tracker;
+  if (filtering) tracker.emplace();
+  std::vector<double> acting_h;
+  int tracking_fault_steps = 0;
+  double tracking_fault_t = 0.0;
 
   for (int step = 0; step < config.steps; ++step) {
     const auto state = backend->read_state();
@@ -338,6 +346,17 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
       step_us.push_back(result.step_us);
     }
     semantic.evaluate(q, group_h);
+    bool tracking_fault = false;
+    if (tracker) {
+      if (geometric) geometric->evaluate(q, acting_h);
+      if (tracker->observe(q, geometric ? acting_h : group_h, dt)) {
+        if (tracking_fault_steps == 0) tracking_fault_t = state.time_s;
+        u_cert = tracker->stop_command(dt);
+        tracking_fault = true;
+        ++tracking_fault_steps;
+      }
+      tracker->sent(u_cert, !tracking_fault && result.status == filter::FilterStatus::kCertified);
+    }
 
     const Eigen::Matrix3d R = kin.rotation(filter::kFrameTcp);
     const double omega = Eigen::AngleAxisd(R * R_prev.transpose()).angle() / dt;
@@ -374,8 +393,10 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     h_ideal_next = min_sem_env(semantic, group_h_ideal);
     u_cert_prev = u_cert;
     if (config.filter != FilterMode::kNone) {
-      row["status"] = filter::to_string(result.status);
-      if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;
+      row["status"] = tracking_fault ? "tracking_fault" : filter::to_string(result.status);
+      if (tracking_fault) row["reason"] = filter::to_string(tracker->fault());
+      else if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;
+      if (tracker && !std::isnan(tracker->last_velocity_error())) row["track_mean_err"] = tracker->last_velocity_error();
       row["u_filter"] = to_std(result.u_cert);
       row["slack_sem"] = result.slack_sem;
       row["slack_env"] = result.slack_env;
@@ -400,6 +421,16 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
 
   nlohmann::json pipeline_used = to_json(config.pipeline);
   if (!config.context_path.empty()) pipeline_used["context"] = "file " + config.context_path;
+  nlohmann::json fault_json = nullptr;
+  if (tracker && tracker->tripped()) {
+    fault_json = {{"step", tracker->fault_step()}, {"t", tracking_fault_t}, {"kind", filter::to_string(tracker->fault())},
+                  {"value", tracker->fault_value()}};
+    if (tracker->fault_joint() >= 0) fault_json["joint"] = tracker->fault_joint() + 1;
+    if (tracker->fault_group() >= 0) fault_json["barrier"] = acting.group_names()[tracker->fault_group()];
+    warnings.push_back("tracking fault at step " + std::to_string(tracker->fault_step()) + " (" +
+                       filter::to_string(tracker->fault()) + "): the arm did not do what the filter certified; "
+                       "stopped for the rest of the episode");
+  }
   EpisodeSummary s;
   s.relaxed_steps = relaxed;
   s.safe_stops = stops;
@@ -424,6 +455,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"operator", config.operator_kind},
             {"waypoints", teleop->waypoints_total()}, {"waypoints_reached", teleop->waypoints_reached()},
             {"relaxed_steps", relaxed}, {"safe_stops", stops},
+            {"tracking_faults", tracking_fault_steps}, {"tracking_fault", fault_json},
             {"violations", checker ? violations.to_json() : nlohmann::json(nullptr)},   // null: no ground truth
             {"task_completion", teleop->waypoints_total() > 0 ? static_cast<double>(teleop->waypoints_reached()) /
                                                                     static_cast<double>(teleop->waypoints_total())

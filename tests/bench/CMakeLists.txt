@@ -30,3 +30,7 @@ semsafe_gtest(runner_table3_tests
   SOURCES table3_test.cpp
   DEPS semsafe_runner
   TIMEOUT 120)
+semsafe_gtest(runner_tracking_tests
+  SOURCES tracking_monitor_test.cpp
+  DEPS semsafe_runner
+  TIMEOUT 120)
