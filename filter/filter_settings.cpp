@@ -58,6 +58,8 @@ void FilterSettings::validate() const {
   non_negative(joint_margin_rad, "joint_margin_rad");
   if (joint_margin_rad >= 0.2) throw SettingsError("filter settings: joint_margin_rad must be < 0.2");
   if (!(velocity_scale > 0.0 && velocity_scale <= 1.0)) throw SettingsError("filter settings: velocity_scale must lie in (0, 1]");
+  if (!(acceleration_scale >= 0.0 && acceleration_scale <= 1.0))
+    throw SettingsError("filter settings: acceleration_scale must lie in [0, 1] (0: no bound)");
   non_negative(env_activation_m, "env_activation_m");
   non_negative(self_activation_m, "self_activation_m");
   positive(slack_linear_sem, "slack_linear_sem");
@@ -86,6 +88,7 @@ FilterSettings filter_settings_from_json(const json& j) {
     }
     else if (key == "joint_margin_rad") s.joint_margin_rad = number(j, key);
     else if (key == "velocity_scale") s.velocity_scale = number(j, key);
+    else if (key == "acceleration_scale") s.acceleration_scale = number(j, key);
     else if (key == "env_activation_m") s.env_activation_m = number(j, key);
     else if (key == "self_activation_m") s.self_activation_m = number(j, key);
     else if (key == "slack_linear_sem") s.slack_linear_sem = number(j, key);
@@ -119,7 +122,7 @@ json to_json(const FilterSettings& s) {
           {"caution_weight", s.caution_weight},
           {"w_rot_constrained", {s.w_rot_constrained[0], s.w_rot_constrained[1]}},
           {"joint_margin_rad", s.joint_margin_rad},
-          {"velocity_scale", s.velocity_scale},
+          {"velocity_scale", s.velocity_scale}, {"acceleration_scale", s.acceleration_scale},
           {"env_activation_m", s.env_activation_m},
           {"self_activation_m", s.self_activation_m},
           {"slack_linear_sem", s.slack_linear_sem},

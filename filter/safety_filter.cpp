@@ -126,6 +126,23 @@ void SafetyFilter::fill_cost(const Vector7d& u_cmd) {
   cost_.g_rot.noalias() = (-2.0 * w_rot_[0] * dt) * Jo.transpose() * e;
 }
 
+// The acceleration box: u within u_prev +- acceleration_scale ddq_max dt. Where it misses the
+// velocity box (the position-dependent limit shrank faster), the velocity box wins: the point of
+// it nearest to u_prev.
+void SafetyFilter::limit_acceleration(VelocityBox& box) const {
+  if (!(settings_.acceleration_scale > 0.0)) return;
+  for (int j = 0; j < fr3::kDof; ++j) {
+    const double dv = settings_.acceleration_scale * fr3::kDdqMax[j] * settings_.dt_s;
+    const double lo = std::max(box.lower[j], u_prev_[j] - dv), hi = std::min(box.upper[j], u_prev_[j] + dv);
+    if (lo <= hi) {
+      box.lower[j] = lo;
+      box.upper[j] = hi;
+    } else {
+      box.lower[j] = box.upper[j] = std::clamp(u_prev_[j], box.lower[j], box.upper[j]);
+    }
+  }
+}
+
 void SafetyFilter::safe_stop(const char* reason, FilterResult& out) {
   for (int j = 0; j < fr3::kDof; ++j) {
     const double dv = fr3::kDdqMax[j] * settings_.dt_s;
@@ -265,6 +282,7 @@ void SafetyFilter::certify(const Vector7d& q, const Vector7d& u_cmd, FilterResul
     if (!has_R_des_) set_desired_rotation(kin_.rotation(kFrameTcp));
     spheres_.update(kin_);
     box_ = joint_velocity_bounds(q, settings_.velocity_scale);
+    limit_acceleration(box_);
     rows_.begin(box_.lower, box_.upper);
     BarrierStep step{kin_, spheres_, rows_, out.group_h.data()};
     for (const auto& b : barriers_) b->append_rows(step);

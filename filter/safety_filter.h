@@ -93,6 +93,7 @@ class SafetyFilter {
   void correct_for_sampling(const Vector7d& q, FilterResult& out);
   void fill_cost(const Vector7d& u_cmd);
   void safe_stop(const char* reason, FilterResult& out);
+  void limit_acceleration(VelocityBox& box) const;
   void report_rows(const qp::QpResult* r, FilterResult& out) const;   // r = nullptr: no active set
 
   FilterSettings settings_;

@@ -3,6 +3,7 @@ if(TARGET semsafe_filter)
   semsafe_gtest(test_safety_filter
     SOURCES test_forward_invariance.cpp test_filter_behaviour.cpp test_caution_and_rotation.cpp
             test_filter_settings.cpp test_semantic_adapter.cpp test_diff_ik.cpp test_tracking_monitor.cpp
+            test_acceleration_box.cpp
     DEPS semsafe_filter
     TIMEOUT 120)
 
