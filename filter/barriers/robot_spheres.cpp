@@ -2,12 +2,34 @@
 
 #include <algorithm>
 #include <array>
+#include <vector>
 
 namespace semsafe::filter {
+namespace {
+
+// Housing rims (issue 19). The simulated arm collides with flat-ended cylinders that enclose the
+// FR3 meshes (models/fr3.xml, facts §4.2); the cuRobo spheres (fitted to the Panda) leave the rims
+// of their end faces uncovered by up to ~2 cm, and there the arm touched itself in the audited
+// episodes while the filter's h_self was still 0.009-0.035 m: link5's joint-4-side housing end
+// (y = 0.1299, r 0.0551) against link1 and link2, link1's top (z = 0.055, r 0.0555) against the
+// hand, link1's joint-2 housing end (y = -0.1294, r 0.0552) against link5. One sphere per rim:
+// centred on the axis 0.03 m inside the end face with radius sqrt(r^2 + 0.03^2) (+0.3 mm), it
+// contains the end disc and the last 0.06 m of the mantle. link2's top end (z = 0.1295, r 0.0552)
+// is where link5 touched it.
+constexpr std::array<fr3::CollisionSphere, 4> kHousingRimSpheres = {{
+    {fr3::kLink1, 0.0, 0.0, 0.025, 0.0634},      // z-cylinder top, z <= 0.055, r 0.0555
+    {fr3::kLink1, 0.0, -0.0994, 0.0, 0.0630},    // joint-2 housing end, y >= -0.1294, r 0.0552
+    {fr3::kLink2, 0.0, 0.0, 0.0995, 0.0630},     // z-cylinder top, z <= 0.1295, r 0.0552
+    {fr3::kLink5, 0.0, 0.0999, 0.0, 0.0630},     // joint-4-side housing end, y <= 0.1299, r 0.0551
+}};
+
+}  // namespace
 
 RobotSpheres::RobotSpheres(const HeldObject& held) {
   std::array<int, fr3::kNumBodies> per_body{};
-  for (const fr3::CollisionSphere& s : fr3::kCollisionSpheres) {
+  std::vector<fr3::CollisionSphere> robot(fr3::kCollisionSpheres.begin(), fr3::kCollisionSpheres.end());
+  robot.insert(robot.end(), kHousingRimSpheres.begin(), kHousingRimSpheres.end());
+  for (const fr3::CollisionSphere& s : robot) {
     body_.push_back(s.body);
     frame_.push_back(s.body);
     local_.emplace_back(s.x, s.y, s.z);

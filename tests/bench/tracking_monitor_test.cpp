@@ -1,8 +1,9 @@
 // The tracking monitor in closed loops over the simulated arm: a backend that does not do what it
 // is told (a degraded servo) is caught and brought to rest within the FR3 acceleration limit; the
 // healthy backend with the same commands never trips it; and in the audited adversarial episode
-// (issue 19: laptop_books, cup of water, seed 1, an arm self-contact at step ~735) no step is
-// reported certified while a barrier is below -0.01: the departure ends in a tracking fault and a stop.
+// (issue 19: laptop_books, cup of water, seed 1; without the acceleration box a 2 rad/s command
+// jump on joint 6 at step 878 that the 12 N m wrist servo cannot follow) no step is reported
+// certified while a barrier is below -0.01: the departure ends in a tracking fault and a stop.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -120,7 +121,7 @@ TEST(TrackingEpisode, NoStepIsCertifiedWhileABarrierIsBelowMinusEpsilonAndTheDep
   e.held = "cup of water";
   e.operator_kind = "adversarial";
   e.seed = 1;
-  e.steps = 800;
+  e.steps = 1000;
   const auto s = runner::run_episode(e, tmp.file("ep"));
   ASSERT_GT(s.json.at("tracking_faults").get<int>(), 0) << s.json.dump();
   const auto& fault = s.json.at("tracking_fault");
