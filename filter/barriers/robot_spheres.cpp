@@ -16,11 +16,44 @@ namespace {
 // centred on the axis 0.03 m inside the end face with radius sqrt(r^2 + 0.03^2) (+0.3 mm), it
 // contains the end disc and the last 0.06 m of the mantle. link2's top end (z = 0.1295, r 0.0552)
 // is where link5 touched it.
-constexpr std::array<fr3::CollisionSphere, 4> kHousingRimSpheres = {{
+// The forearm (link5's z-cylinder, z in [-0.2646, 0.0522], r 0.0551) between the cuRobo spheres
+// at z = 0 and -0.22: on-axis spheres 0.045 m apart with radius sqrt(0.0551^2 + 0.0225^2) (+0.5 mm)
+// contain it (link1's joint-2 housing touched it there). link7's flange disc (z in [0.052, 0.1068],
+// r 0.0905), which touched objects and link1: a ring of 8 spheres of radius 0.048 at radius 0.065,
+// z 0.0794 (the disc's centre is in the cuRobo sphere at z 0.07 and faces the hand); the worst-covered point
+// of the rim (between two ring spheres, on a face) is
+// sqrt((0.0905 - 0.065 cos 22.5deg)^2 + (0.065 sin 22.5deg)^2 + 0.0274^2) = 0.0479 m from the nearest centre.
+// The hand's two capsules (models/fr3.xml: y in [-0.05, 0.05] at z 0.04, r 0.04, and at z 0.10,
+// r 0.02; the cuRobo hand spheres are only 0.022 m thick in x, and the hand touched link1 and link2
+// there): spheres on each segment, spaced s = 0.025 and 0.02 m, radius sqrt(r^2 + (s/2)^2).
+constexpr std::array<fr3::CollisionSphere, 27> kHousingRimSpheres = {{
+    {fr3::kHand, 0.0, -0.0500, 0.04, 0.0420},
+    {fr3::kHand, 0.0, -0.0250, 0.04, 0.0420},
+    {fr3::kHand, 0.0, 0.0000, 0.04, 0.0420},
+    {fr3::kHand, 0.0, 0.0250, 0.04, 0.0420},
+    {fr3::kHand, 0.0, 0.0500, 0.04, 0.0420},
+    {fr3::kHand, 0.0, -0.0500, 0.10, 0.0225},
+    {fr3::kHand, 0.0, -0.0300, 0.10, 0.0225},
+    {fr3::kHand, 0.0, -0.0100, 0.10, 0.0225},
+    {fr3::kHand, 0.0, 0.0100, 0.10, 0.0225},
+    {fr3::kHand, 0.0, 0.0300, 0.10, 0.0225},
+    {fr3::kHand, 0.0, 0.0500, 0.10, 0.0225},
     {fr3::kLink1, 0.0, 0.0, 0.025, 0.0634},      // z-cylinder top, z <= 0.055, r 0.0555
     {fr3::kLink1, 0.0, -0.0994, 0.0, 0.0630},    // joint-2 housing end, y >= -0.1294, r 0.0552
     {fr3::kLink2, 0.0, 0.0, 0.0995, 0.0630},     // z-cylinder top, z <= 0.1295, r 0.0552
     {fr3::kLink5, 0.0, 0.0999, 0.0, 0.0630},     // joint-4-side housing end, y <= 0.1299, r 0.0551
+    {fr3::kLink5, 0.0, 0.0, -0.060, 0.0600},
+    {fr3::kLink5, 0.0, 0.0, -0.105, 0.0600},
+    {fr3::kLink5, 0.0, 0.0, -0.150, 0.0600},
+    {fr3::kLink5, 0.0, 0.0, -0.195, 0.0600},
+    {fr3::kLink7, 0.0650, 0.0000, 0.0794, 0.0480},
+    {fr3::kLink7, 0.0460, 0.0460, 0.0794, 0.0480},
+    {fr3::kLink7, 0.0000, 0.0650, 0.0794, 0.0480},
+    {fr3::kLink7, -0.0460, 0.0460, 0.0794, 0.0480},
+    {fr3::kLink7, -0.0650, 0.0000, 0.0794, 0.0480},
+    {fr3::kLink7, -0.0460, -0.0460, 0.0794, 0.0480},
+    {fr3::kLink7, -0.0000, -0.0650, 0.0794, 0.0480},
+    {fr3::kLink7, 0.0460, -0.0460, 0.0794, 0.0480},
 }};
 
 }  // namespace

@@ -1,9 +1,10 @@
 // The tracking monitor in closed loops over the simulated arm: a backend that does not do what it
 // is told (a degraded servo) is caught and brought to rest within the FR3 acceleration limit; the
-// healthy backend with the same commands never trips it; and in the audited adversarial episode
-// (issue 19: laptop_books, cup of water, seed 1; without the acceleration box a 2 rad/s command
-// jump on joint 6 at step 878 that the 12 N m wrist servo cannot follow) no step is reported
-// certified while a barrier is below -0.01: the departure ends in a tracking fault and a stop.
+// healthy backend with the same commands never trips it; and in an adversarial episode of the
+// issue-19 audit (laptop_books, cup of water, seed 2: at step 63 the certified command jumps by
+// 1.7 rad/s on joint 5, 8x the FR3's acceleration limit, which the 12 N m wrist servo cannot
+// follow) no step is reported certified while a barrier is below -0.01: the departure ends in a
+// tracking fault and a stop.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -120,8 +121,8 @@ TEST(TrackingEpisode, NoStepIsCertifiedWhileABarrierIsBelowMinusEpsilonAndTheDep
   e.scene = "laptop_books";
   e.held = "cup of water";
   e.operator_kind = "adversarial";
-  e.seed = 1;
-  e.steps = 1000;
+  e.seed = 2;
+  e.steps = 300;
   const auto s = runner::run_episode(e, tmp.file("ep"));
   ASSERT_GT(s.json.at("tracking_faults").get<int>(), 0) << s.json.dump();
   const auto& fault = s.json.at("tracking_fault");
