@@ -29,10 +29,11 @@ struct FilterSettings {
   // Acceleration box (issue 19): the certified command may change by at most
   // acceleration_scale * fr3::kDdqMax * dt_s per step, so that the arm can execute what is
   // certified (the simulated wrist's 12 N m servos cannot follow larger steps, and the FR3 itself
-  // rejects them). 0 = no bound (the command may jump; the default, so that reference results are
-  // unchanged: with 1.0 a plain CBF-QP under input bounds can need relaxing, 1 step in the
-  // 10 000-step kinematic rollout of tests/filter/safety/test_forward_invariance.cpp).
-  double acceleration_scale = 0.0;
+  // rejects them). 0 = no bound (the command may jump). A plain CBF-QP under input bounds can
+  // need relaxing: 1 relaxed step in the 10 000-step kinematic rollout of
+  // tests/filter/safety/test_forward_invariance.cpp, which therefore runs without it (a
+  // kinematic rollout tracks perfectly by construction).
+  double acceleration_scale = 1.0;
   double env_activation_m = 0.25;       // sphere-part pairs farther than this beyond the part's box: no row
   double self_activation_m = 0.10;      // sphere pairs farther apart than this (surface gap): no row
   // Slack of relaxed rows (semantic first, then environment): cost rho_lin s + rho_quad s^2.

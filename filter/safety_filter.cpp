@@ -49,8 +49,8 @@ SafetyFilter::SafetyFilter(const FilterSettings& settings, const FilterScene& sc
     : settings_(validated(settings)),
       kin_(scene.base),
       kin_next_(scene.base),
-      spheres_(scene.held),
-      spheres_next_(scene.held),
+      spheres_(scene.held, RobotSpheres::kWithBaseCover),
+      spheres_next_(scene.held, RobotSpheres::kWithBaseCover),
       solver_(qp_settings(settings)) {
   if (!scene.w_rot.allFinite() || (scene.w_rot.array() < 0.0).any()) throw SettingsError("filter scene: w_rot must be finite and >= 0");
   w_rot_ = scene.w_rot;

@@ -384,11 +384,10 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     row["u_cmd"] = to_std(u_cmd);
     row["u_cert"] = to_std(u_cert);
     row["dq"] = to_std(to_vec(state.dq));
-    if (step > 0) {
-      row["track_err_inf"] = (to_vec(state.dq) - u_cert_prev).lpNorm<Eigen::Infinity>();
-      row["h_ideal_err"] = min_sem_env(semantic, group_h) - h_ideal_next;   // measured - perfect tracking
-      row["servo"] = servo_diagnostics(*backend);
-    }
+    // Every row has the same fields (null before the first tick).
+    row["track_err_inf"] = step > 0 ? nlohmann::json((to_vec(state.dq) - u_cert_prev).lpNorm<Eigen::Infinity>()) : nullptr;
+    row["h_ideal_err"] = step > 0 ? nlohmann::json(min_sem_env(semantic, group_h) - h_ideal_next) : nullptr;
+    row["servo"] = servo_diagnostics(*backend);
     semantic.evaluate(q + u_cert * dt, group_h_ideal);
     h_ideal_next = min_sem_env(semantic, group_h_ideal);
     u_cert_prev = u_cert;
@@ -396,7 +395,9 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
       row["status"] = tracking_fault ? "tracking_fault" : filter::to_string(result.status);
       if (tracking_fault) row["reason"] = filter::to_string(tracker->fault());
       else if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;
-      if (tracker && !std::isnan(tracker->last_velocity_error())) row["track_mean_err"] = tracker->last_velocity_error();
+      if (tracker)
+        row["track_mean_err"] = std::isnan(tracker->last_velocity_error()) ? nlohmann::json(nullptr)
+                                                                           : nlohmann::json(tracker->last_velocity_error());
       row["u_filter"] = to_std(result.u_cert);
       row["slack_sem"] = result.slack_sem;
       row["slack_env"] = result.slack_env;

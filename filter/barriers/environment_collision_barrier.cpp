@@ -25,6 +25,9 @@ EnvironmentCollisionBarrier::EnvironmentCollisionBarrier(std::vector<CollisionOb
       const ClearanceInflator inflator(obj.parts[p]);
       for (int k = 0; k < spheres.num_bodies(); ++k) {
         const int body = spheres.body_id(k);
+        // The base never moves: no rows, and no group (its spheres, which cover the base block for
+        // self-collision, may reach into the margin-grown envelope of the table it stands on).
+        if (body == fr3::kLink0) continue;
         const std::string body_name = body == kHeldBody ? "held" : fr3::body_name(body);
         const int group = find_or_add_group(body_name + "_" + obj.name);
         Block block{k, obj.parts[p].center, 0.0, static_cast<int>(pairs_.size()), 0};
@@ -42,7 +45,7 @@ EnvironmentCollisionBarrier::EnvironmentCollisionBarrier(std::vector<CollisionOb
         }
         block.end = static_cast<int>(pairs_.size());
         block.reach += spheres.body_radius(k) + activation_;
-        if (body != fr3::kLink0) blocks_.push_back(block);   // the base never moves: no rows
+        blocks_.push_back(block);
       }
     }
   }

@@ -56,12 +56,26 @@ constexpr std::array<fr3::CollisionSphere, 27> kHousingRimSpheres = {{
     {fr3::kLink7, 0.0460, -0.0460, 0.0794, 0.0480},
 }};
 
+// link0's base block (models/fr3.xml: box centre (-0.0413, 0, 0.07), half-size 0.113 x 0.0946 x
+// 0.07), which link5 and link6 touched at its top and side corners: a 2 x 2 layer of spheres at
+// the centres of its quarters, radius sqrt(0.0565^2 + 0.0473^2 + 0.07^2) (+0.4 mm), contains it.
+// Only for the filter (RobotSpheres::kWithBaseCover): the base never moves and stands at the
+// table's edge, so these spheres reach into the table; the ground-truth checker keeps the
+// cuRobo base.
+constexpr std::array<fr3::CollisionSphere, 4> kBaseCoverSpheres = {{
+    {fr3::kLink0, -0.0978, 0.0473, 0.07, 0.1020},
+    {fr3::kLink0, -0.0978, -0.0473, 0.07, 0.1020},
+    {fr3::kLink0, 0.0153, 0.0473, 0.07, 0.1020},
+    {fr3::kLink0, 0.0153, -0.0473, 0.07, 0.1020},
+}};
+
 }  // namespace
 
-RobotSpheres::RobotSpheres(const HeldObject& held) {
+RobotSpheres::RobotSpheres(const HeldObject& held, BaseCover base) {
   std::array<int, fr3::kNumBodies> per_body{};
   std::vector<fr3::CollisionSphere> robot(fr3::kCollisionSpheres.begin(), fr3::kCollisionSpheres.end());
   robot.insert(robot.end(), kHousingRimSpheres.begin(), kHousingRimSpheres.end());
+  if (base == kWithBaseCover) robot.insert(robot.end(), kBaseCoverSpheres.begin(), kBaseCoverSpheres.end());
   for (const fr3::CollisionSphere& s : robot) {
     body_.push_back(s.body);
     frame_.push_back(s.body);

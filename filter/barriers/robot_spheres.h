@@ -27,7 +27,10 @@ inline constexpr int kHeldBody = kFrameTcp;   // body id of held-object spheres
 
 class RobotSpheres {
  public:
-  explicit RobotSpheres(const HeldObject& held = {});
+  // kWithBaseCover adds spheres containing the base block (link0) for self-collision; the safety
+  // filter uses them, the ground-truth checker does not (see robot_spheres.cpp).
+  enum BaseCover { kCuroboBase, kWithBaseCover };
+  explicit RobotSpheres(const HeldObject& held = {}, BaseCover base = kCuroboBase);
 
   // New state: centres now, Jacobians on first use (most spheres are far from everything). kin
   // must outlive the queries of this step.

@@ -1,9 +1,9 @@
 // The tracking monitor in closed loops over the simulated arm: a backend that does not do what it
 // is told (a degraded servo) is caught and brought to rest within the FR3 acceleration limit; the
 // healthy backend with the same commands never trips it; and in an adversarial episode of the
-// issue-19 audit (laptop_books, cup of water, seed 2: at step 63 the certified command jumps by
-// 1.7 rad/s on joint 5, 8x the FR3's acceleration limit, which the 12 N m wrist servo cannot
-// follow) no step is reported certified while a barrier is below -0.01: the departure ends in a
+// issue-19 audit run without the acceleration box (laptop_books, cup of water, seed 2: at step 63
+// the certified command jumps by 1.7 rad/s on joint 5, 8x the FR3's acceleration limit, which the
+// 12 N m wrist servo cannot follow) no step is reported certified while a barrier is below -0.01: the departure ends in a
 // tracking fault and a stop.
 #include <gtest/gtest.h>
 
@@ -123,6 +123,7 @@ TEST(TrackingEpisode, NoStepIsCertifiedWhileABarrierIsBelowMinusEpsilonAndTheDep
   e.operator_kind = "adversarial";
   e.seed = 2;
   e.steps = 300;
+  e.filter_settings.acceleration_scale = 0.0;   // the departure needs the command jump
   const auto s = runner::run_episode(e, tmp.file("ep"));
   ASSERT_GT(s.json.at("tracking_faults").get<int>(), 0) << s.json.dump();
   const auto& fault = s.json.at("tracking_fault");

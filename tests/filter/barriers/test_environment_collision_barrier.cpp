@@ -48,7 +48,9 @@ TEST(EnvironmentCollisionBarrier, GroupsArePerBodyAndObject) {
   const auto& names = barrier.group_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "h_env_link5_books"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "h_env_hand_books"), names.end());
-  EXPECT_EQ(barrier.num_groups(), fr3::kNumBodies);
+  // Every body but the base, which never moves (no rows and no group).
+  EXPECT_EQ(barrier.num_groups(), fr3::kNumBodies - 1);
+  EXPECT_EQ(std::find(names.begin(), names.end(), "h_env_link0_books"), names.end());
 }
 
 TEST(EnvironmentCollisionBarrier, RowsAreJointSpaceGradientsOfH) {

@@ -1,4 +1,4 @@
-// The opt-in acceleration box (FilterSettings::acceleration_scale, issue 19): with it, every
+// The acceleration box (FilterSettings::acceleration_scale, on by default; issue 19): with it, every
 // certified command differs from the previous output by at most scale * fr3::kDdqMax * dt per
 // joint, so the arm can execute what was certified; without it the adversarial commands jump by
 // far more (the counter-check). Kinematic rollout, as in test_forward_invariance.cpp.
