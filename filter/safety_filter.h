@@ -7,6 +7,10 @@
 // Sampling: the CBF condition holds in continuous time; at 45 Hz its linearisation misses the
 // second-order motion of the barriers, so a certified solution is checked at the predicted next
 // state and re-solved with tightened rows (FilterSettings::sampling_corrections).
+// Executability: the velocity box is intersected with u_prev +- kDdqMax dt
+// (FilterSettings::acceleration_scale) so that a certified command is one the arm can follow;
+// without it the 12 N m wrist servos saturate after command jumps and the motion departs from the
+// certificate (issue 19; the loop's TrackingMonitor catches what remains).
 // After construction a step allocates nothing (proved with EIGEN_RUNTIME_NO_MALLOC and a counting
 // operator new in tests/filter/safety/).
 #pragma once
