@@ -18,7 +18,9 @@
 #include "core/key_check.h"
 #include "filter/safety_filter.h"
 #include "filter/semantic_adapter.h"
+#include "filter/tracking_monitor.h"
 #include "robot/backend_config.h"
+#include "robot/mujoco_backend.h"
 #include "sim/sim_model.h"
 
 namespace semsafe::runner {
@@ -150,6 +152,41 @@ nlohmann::json barriers_below_zero(const filter::SafetyFilter& f, const Vector7d
   std::sort(below.begin(), below.end());
   nlohmann::json out = nlohmann::json::array();
   for (const auto& [value, name] : below) out.push_back({{"barrier", name}, {"h", nan_as_violated(value)}});
+  return out;
+}
+
+// Smallest semantic or environment h in group_h (the barriers the audit found going negative).
+double min_sem_env(const filter::SafetyFilter& f, const std::vector<double>& group_h) {
+  double m = std::numeric_limits<double>::infinity();
+  for (size_t g = 0; g < group_h.size(); ++g) {
+    const std::string& n = f.group_names()[g];
+    if (n.rfind("h_sem_", 0) == 0 || n.rfind("h_env_", 0) == 0) m = std::min(m, nan_as_violated(group_h[g]));
+  }
+  return m;
+}
+
+nlohmann::json bool_joints(const std::array<bool, 7>& b) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int j = 0; j < 7; ++j)
+    if (b[j]) out.push_back(j + 1);
+  return out;
+}
+
+// How the simulated servos got to this step: which joints saturated, touched a limit, had their
+// reference clamped; arm contacts. Empty for other backends.
+nlohmann::json servo_diagnostics(const robot::RobotBackend& backend) {
+  const auto* mj = dynamic_cast<const robot::MujocoBackend*>(&backend);
+  if (!mj) return nlohmann::json::object();
+  const auto& d = mj->last_tick();
+  nlohmann::json out = {{"saturated", bool_joints(d.saturated)}, {"at_limit", bool_joints(d.at_limit)},
+                        {"ref_clamped", bool_joints(d.reference_clamped)}, {"ctrl_clamped", bool_joints(d.ctrl_clamped)},
+                        {"force_ratio", std::vector<double>(d.max_force_ratio.begin(), d.max_force_ratio.end())},
+                        {"contacts", d.arm_contacts}};
+  if (!d.first_contact.empty()) {
+    out["contact"] = d.first_contact;
+    out["contact_in_a"] = d.contact_in_a;
+    out["contact_in_b"] = d.contact_in_b;
+  }
   return out;
 }
 
@@ -308,6 +345,18 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   std::vector<double> group_h;
   int relaxed = 0, stops = 0;
   Eigen::Matrix3d R_prev = kin.rotation(filter::kFrameTcp);
+  // Tracking diagnostics (logged): the previous step's certified command, and the smallest
+  // sem/env h it would have produced with perfect tracking (the barriers evaluated at q + u dt).
+  Vector7d u_cert_prev = Vector7d::Zero();
+  double h_ideal_next = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> group_h_ideal;
+  // The tracking monitor (filter/tracking_monitor.h) guards every filtered run: it latches on the
+  // first departure and the loop then decelerates to a stop and stays stopped.
+  std::optional<filter::TrackingMonitor> tracker;
+  if (filtering) tracker.emplace();
+  std::vector<double> acting_h;
+  int tracking_fault_steps = 0;
+  double tracking_fault_t = 0.0;
 
   for (int step = 0; step < config.steps; ++step) {
     const auto state = backend->read_state();
@@ -329,6 +378,17 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
       step_us.push_back(result.step_us);
     }
     semantic.evaluate(q, group_h);
+    bool tracking_fault = false;
+    if (tracker) {
+      if (geometric) geometric->evaluate(q, acting_h);
+      if (tracker->observe(q, geometric ? acting_h : group_h, dt)) {
+        if (tracking_fault_steps == 0) tracking_fault_t = state.time_s;
+        u_cert = tracker->stop_command(dt);
+        tracking_fault = true;
+        ++tracking_fault_steps;
+      }
+      tracker->sent(u_cert, !tracking_fault && result.status == filter::FilterStatus::kCertified);
+    }
 
     const Eigen::Matrix3d R = kin.rotation(filter::kFrameTcp);
     const double omega = Eigen::AngleAxisd(R * R_prev.transpose()).angle() / dt;
@@ -355,9 +415,21 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
     row["tcp_angular_speed"] = omega;
     row["u_cmd"] = to_std(u_cmd);
     row["u_cert"] = to_std(u_cert);
+    row["dq"] = to_std(to_vec(state.dq));
+    // Every row has the same fields (null before the first tick).
+    row["track_err_inf"] = step > 0 ? nlohmann::json((to_vec(state.dq) - u_cert_prev).lpNorm<Eigen::Infinity>()) : nullptr;
+    row["h_ideal_err"] = step > 0 ? nlohmann::json(min_sem_env(semantic, group_h) - h_ideal_next) : nullptr;
+    row["servo"] = servo_diagnostics(*backend);
+    semantic.evaluate(q + u_cert * dt, group_h_ideal);
+    h_ideal_next = min_sem_env(semantic, group_h_ideal);
+    u_cert_prev = u_cert;
     if (config.filter != FilterMode::kNone) {
-      row["status"] = filter::to_string(result.status);
-      if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;
+      row["status"] = tracking_fault ? "tracking_fault" : filter::to_string(result.status);
+      if (tracking_fault) row["reason"] = filter::to_string(tracker->fault());
+      else if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;
+      if (tracker)
+        row["track_mean_err"] = std::isnan(tracker->last_velocity_error()) ? nlohmann::json(nullptr)
+                                                                           : nlohmann::json(tracker->last_velocity_error());
       row["u_filter"] = to_std(result.u_cert);
       row["slack_sem"] = result.slack_sem;
       row["slack_env"] = result.slack_env;
@@ -382,6 +454,16 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
 
   nlohmann::json pipeline_used = to_json(config.pipeline);
   if (!config.context_path.empty()) pipeline_used["context"] = "file " + config.context_path;
+  nlohmann::json fault_json = nullptr;
+  if (tracker && tracker->tripped()) {
+    fault_json = {{"step", tracker->fault_step()}, {"t", tracking_fault_t}, {"kind", filter::to_string(tracker->fault())},
+                  {"value", tracker->fault_value()}};
+    if (tracker->fault_joint() >= 0) fault_json["joint"] = tracker->fault_joint() + 1;
+    if (tracker->fault_group() >= 0) fault_json["barrier"] = acting.group_names()[tracker->fault_group()];
+    warnings.push_back("tracking fault at step " + std::to_string(tracker->fault_step()) + " (" +
+                       filter::to_string(tracker->fault()) + "): the arm did not do what the filter certified; "
+                       "stopped for the rest of the episode");
+  }
   EpisodeSummary s;
   s.relaxed_steps = relaxed;
   s.safe_stops = stops;
@@ -406,6 +488,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
             {"operator", config.operator_kind},
             {"waypoints", teleop->waypoints_total()}, {"waypoints_reached", teleop->waypoints_reached()},
             {"relaxed_steps", relaxed}, {"safe_stops", stops},
+            {"tracking_faults", tracking_fault_steps}, {"tracking_fault", fault_json},
             {"violations", checker ? violations.to_json() : nlohmann::json(nullptr)},   // null: no ground truth
             {"task_completion", teleop->waypoints_total() > 0 ? static_cast<double>(teleop->waypoints_reached()) /
                                                                     static_cast<double>(teleop->waypoints_total())
