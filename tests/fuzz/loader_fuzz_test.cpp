@@ -273,27 +273,22 @@ TEST(LoaderFuzz, VeryDeepNestingIsAnErrorOrLoadsButNeverOverflowsTheStack) {
   const std::string meta = R"({"format":"semsafe-rgbd-1","frames":2,"settings":)" + deep + "}";
   write_text((dataset / "dataset.json").string(), meta);
   c.run(meta, dataset.string(), [&] { perception::RgbdDataset::open(dataset.string()); });
-  for (const char* section : {"robot", "filter", "teleop", "episode", "pipeline"}) {
+  // A run configuration with the deep nesting where `mark` put the placeholder "\x01".
+  const auto run_deep_config = [&](const std::function<void(json&)>& mark) {
     json base = full_config();
-    base[section] = "\x01";
+    mark(base);
     std::string text = base.dump();
     text.replace(text.find("\"\\u0001\""), 8, deep);
     write_text(tmp.file("run.json"), text);
     c.run(text, tmp.file("run.json"), [&] {
       runner::EpisodeConfig config;
       runner::apply_config_file(tmp.file("run.json"), config);
+      (void)runner::to_json(config).dump();
     });
-  }
-  json base = full_config();
-  base["pipeline"]["llm"]["cache"] = "\x01";
-  std::string text = base.dump();
-  text.replace(text.find("\"\\u0001\""), 8, deep);
-  write_text(tmp.file("run.json"), text);
-  c.run(text, tmp.file("run.json"), [&] {
-    runner::EpisodeConfig config;
-    runner::apply_config_file(tmp.file("run.json"), config);
-    (void)runner::to_json(config).dump();
-  });
+  };
+  for (const char* section : {"robot", "filter", "teleop", "episode", "pipeline"})
+    run_deep_config([&](json& base) { base[section] = "\x01"; });
+  run_deep_config([](json& base) { base["pipeline"]["llm"]["cache"] = "\x01"; });
   c.report();
 }
 
