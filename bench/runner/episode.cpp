@@ -298,6 +298,8 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
 
   // The configured backend: the simulated arm, or the real FR3 with the same filter and context.
   const std::unique_ptr<robot::RobotBackend> backend = robot::make_backend(config.robot, sim_model.get());
+  // The simulated servos' per-tick diagnostics go only into the step log ("servo").
+  if (auto* mj = dynamic_cast<robot::MujocoBackend*>(backend.get())) mj->set_tick_diagnostics(config.log_steps);
   const double dt = backend->control_period_s();
   filter::FilterSettings settings = config.filter_settings;
   settings.dt_s = dt;

@@ -75,9 +75,9 @@ void MujocoBackend::physics_step() {
     // Integrate the reference, but never let it run away from a blocked joint.
     const double integrated = q_ref_[j] + command_[j] * dt;
     q_ref_[j] = std::clamp(integrated, q - config_.max_tracking_error_rad, q + config_.max_tracking_error_rad);
-    if (q_ref_[j] != integrated) tick_.reference_clamped[j] = true;
+    if (diagnostics_ && q_ref_[j] != integrated) tick_.reference_clamped[j] = true;
     data_->ctrl[j] = q_ref_[j] + feedforward_gain_[j] * command_[j];
-    if (model_->actuator_ctrllimited[j] &&
+    if (diagnostics_ && model_->actuator_ctrllimited[j] &&
         (data_->ctrl[j] < model_->actuator_ctrlrange[2 * j] || data_->ctrl[j] > model_->actuator_ctrlrange[2 * j + 1]))
       tick_.ctrl_clamped[j] = true;
     const int dof = sim_.arm_dof(j);
@@ -87,7 +87,7 @@ void MujocoBackend::physics_step() {
     data_->qfrc_applied[dof] = config_.gravity_compensation ? data_->qfrc_bias[dof] + friction : 0.0;
   }
   mj_step2(model_, data_);
-  record_diagnostics();
+  if (diagnostics_) record_diagnostics();
 }
 
 // Called after mj_step2: actuator_force, efc_* and contact describe the step just taken.
@@ -132,7 +132,7 @@ void MujocoBackend::record_diagnostics() {
 }
 
 void MujocoBackend::wait_for_tick() {
-  tick_ = TickDiagnostics{};
+  if (diagnostics_) tick_ = TickDiagnostics{};
   for (int i = 0; i < steps_per_tick_; ++i) physics_step();
 }
 

@@ -43,6 +43,9 @@ class MujocoBackend final : public RobotBackend {
   const mjData* data() const { return data_; }
   const sim::SimModel& sim() const { return sim_; }
   int steps_per_tick() const { return steps_per_tick_; }
+  // Diagnostics of the last tick, recorded only while enabled: they cost work in every physics
+  // step, which only a step log reads (off by default; last_tick() then stays empty).
+  void set_tick_diagnostics(bool enabled) { diagnostics_ = enabled; }
   const TickDiagnostics& last_tick() const { return tick_; }
   // Puts the arm at q with zero velocity (tests and episode starts).
   void reset(const Joints& q);
@@ -62,6 +65,7 @@ class MujocoBackend final : public RobotBackend {
   int gripper_actuator_ = -1;
   std::array<int, 7> joint_id_{};
   int arm_root_body_ = -1;        // link0: bodies at or below it are the arm
+  bool diagnostics_ = false;
   TickDiagnostics tick_;
 };
 

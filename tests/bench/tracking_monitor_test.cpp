@@ -98,6 +98,7 @@ struct TrackingLoop : ::testing::Test {
 
 TEST_F(TrackingLoop, TheHealthySimulatedArmNeverTripsTheMonitor) {
   robot::MujocoBackend arm(*sim, robot::BackendConfig{});
+  arm.set_tick_diagnostics(true);   // for the failure message
   const LoopResult r = run_loop(arm, 300);
   const auto& d = arm.last_tick();
   EXPECT_EQ(r.tripped_at, -1) << "joint " << r.fault_joint << " error " << r.fault_value << " rad/s; contacts "
