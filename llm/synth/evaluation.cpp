@@ -212,10 +212,16 @@ std::vector<std::string> load_label_list(const std::string& path) {
   return labels;
 }
 
+SynthesisResult synth_context(const LlmConfig& config, const SynthesisRequest& request) {
+  return make_synthesizer(config)->synthesize(request);
+}
+
+std::string context_json_text(const context::SemanticContext& c) {
+  return context::to_json(c).dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
 std::string synth_context_json(const LlmConfig& config, const SynthesisRequest& request) {
-  auto synthesizer = make_synthesizer(config);
-  const SynthesisResult res = synthesizer->synthesize(request);
-  return context::to_json(res.context).dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+  return context_json_text(synth_context(config, request).context);
 }
 
 EvalReport run_eval_synth(const LlmConfig& config, const std::string& cases_path, const std::string& out_dir) {

@@ -59,6 +59,9 @@ std::vector<std::string> load_label_list(const std::string& path);
 // `semsafe synth`: the semantic context JSON (context::to_json) as text; the fallback counts by
 // cause are in its "fallback_causes" (when any) and in a warning on the log.
 std::string synth_context_json(const LlmConfig& config, const SynthesisRequest& request);
+// The same in two parts: the synthesis (context and counts), and a context as that text.
+SynthesisResult synth_context(const LlmConfig& config, const SynthesisRequest& request);
+std::string context_json_text(const context::SemanticContext& c);
 
 // `semsafe eval-synth`: evaluates and, when out_dir is not empty, writes out_dir/eval_synth.json.
 EvalReport run_eval_synth(const LlmConfig& config, const std::string& cases_path, const std::string& out_dir);

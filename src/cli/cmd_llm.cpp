@@ -31,17 +31,6 @@ void check_not_all_fallback(long fallbacks, long decisions, const LlmFlags& f) {
                            "(see the warnings above; pass --allow-fallback to accept the fallback context)");
 }
 
-// A context's decisions as the synthesiser counts them (per object: each relation and caution;
-// and the pose) and how many of them fell back (a fallback relation is listed as unsafe).
-std::pair<long, long> fallback_decisions(const context::SemanticContext& c) {
-  if (c.held.empty() || c.held == "none") return {0, 0};
-  const auto fell_back = [](context::Provenance p) { return p == context::Provenance::kFallback; };
-  long fallbacks = fell_back(c.rotation_provenance);
-  for (const auto& r : c.unsafe_relations) fallbacks += fell_back(r.provenance);
-  for (const auto& e : c.caution) fallbacks += fell_back(e.provenance);
-  return {fallbacks, static_cast<long>(c.caution.size()) * (context::kNumSpatialRelations + 1) + 1};
-}
-
 void add_llm_flags(CLI::App* cmd, LlmFlags& f, bool with_strategy) {
   cmd->add_option("--config", f.config, "LLM configuration JSON (backend, openai, cache, votes, ...)");
   cmd->add_option("--backend", f.backend, "offline (default, no network) or openai")
@@ -128,9 +117,9 @@ void register_synth(CLI::App& app) {
         const auto listed = llm::load_label_list(opt->objects_file);
         labels.insert(labels.end(), listed.begin(), listed.end());
       }
-      const std::string json = llm::synth_context_json(resolve(opt->llm), {opt->held, labels, opt->description});
-      const auto [fallbacks, decisions] = fallback_decisions(context::context_from_json(nlohmann::json::parse(json)));
-      check_not_all_fallback(fallbacks, decisions, opt->llm);   // before anything is written
+      const llm::SynthesisResult res = llm::synth_context(resolve(opt->llm), {opt->held, labels, opt->description});
+      check_not_all_fallback(res.stats.fallback_decisions, res.stats.queries, opt->llm);   // before anything is written
+      const std::string json = llm::context_json_text(res.context);
       if (!opt->out.empty()) core::write_file_atomic(opt->out, json);
       std::fputs(json.c_str(), stdout);
       return 0;
