@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <set>
 #include <stdexcept>
 
 #include "llm/synth/offline_reasoner.h"
@@ -10,7 +9,8 @@
 namespace semsafe::runner {
 namespace {
 
-std::string folded(const std::string& s) {
+// A held-object label as compared: trimmed, lower case, "" read as "none".
+std::string held_key(const std::string& s) {
   const auto first = s.find_first_not_of(" \t");
   const auto last = s.find_last_not_of(" \t");
   std::string out = first == std::string::npos ? "" : s.substr(first, last - first + 1);
@@ -18,11 +18,12 @@ std::string folded(const std::string& s) {
   return out == "" ? "none" : out;
 }
 
-std::set<std::string> named_labels(const context::SemanticContext& c) {
-  std::set<std::string> named;
-  for (const auto& r : c.unsafe_relations) named.insert(folded(r.object));
-  for (const auto& e : c.caution) named.insert(folded(e.object));
-  return named;
+// Whether the context has an entry (an unsafe relation or a caution entry) for the label, matched
+// as the envelope stage matches it (envelopes::same_label).
+bool names(const context::SemanticContext& c, const std::string& label) {
+  const auto same = [&](const std::string& object) { return envelopes::same_label(object, label); };
+  return std::any_of(c.unsafe_relations.begin(), c.unsafe_relations.end(), [&](const auto& r) { return same(r.object); }) ||
+         std::any_of(c.caution.begin(), c.caution.end(), [&](const auto& e) { return same(e.object); });
 }
 
 }  // namespace
@@ -30,18 +31,17 @@ std::set<std::string> named_labels(const context::SemanticContext& c) {
 ContextMatch match_context_to_episode(context::SemanticContext& context, const std::string& held,
                                       const std::vector<envelopes::ObjectPoints>& objects, const std::string& where) {
   ContextMatch match;
-  if (folded(context.held) != folded(held))
+  if (held_key(context.held) != held_key(held))
     throw std::runtime_error(where + ": held: the context is for '" + context.held + "', the episode holds '" + held +
                              "' (synthesise one for it, or leave --context out)");
-  if (folded(held) == "none") return match;   // nothing held: no semantic constraint to miss
+  if (held_key(held) == "none") return match;   // nothing held: no semantic constraint to miss
 
-  const std::set<std::string> named = named_labels(context);
   std::vector<std::string> scene_labels;
   for (const auto& o : objects)
     if (std::find(scene_labels.begin(), scene_labels.end(), o.label) == scene_labels.end()) scene_labels.push_back(o.label);
   bool any_named = false;
   for (const auto& label : scene_labels) {
-    if (named.count(folded(label))) any_named = true;
+    if (names(context, label)) any_named = true;
     else match.defaulted_labels.push_back(label);
   }
   if (!any_named && !scene_labels.empty()) {

@@ -19,8 +19,9 @@ struct ContextMatch {
 // Checks `context` (from `where`, a file or a source name, for messages) against the episode:
 //   - its held object must be `held` ("" and "none" both mean empty-handed; letter case and
 //     surrounding spaces do not count): otherwise std::runtime_error "<where>: held: ...";
-//   - holding something, it must name (by an unsafe relation or a caution entry) at least one of
-//     the scene's labels: otherwise std::runtime_error "<where>: names none of the scene's objects".
+//   - holding something, it must name (by an unsafe relation or a caution entry, the label matched
+//     by envelopes::same_label as the envelope stage matches it) at least one of the scene's
+//     labels: otherwise std::runtime_error "<where>: names none of the scene's objects".
 // Each scene label it does not name gets a conservative default, added to the context with
 // provenance fallback: the offline reasoner's judgement of that label (whose own policy for
 // labels it does not know is to constrain), with caution on. Each default is warned about.

@@ -8,32 +8,31 @@
 namespace semsafe::envelopes {
 namespace {
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
 void check_object(const ObjectPoints& o) {
   if (o.parts.empty()) throw std::invalid_argument("build_envelopes: object " + o.name + " has no parts");
   for (std::size_t p = 0; p < o.parts.size(); ++p) check_points(o.parts[p], "build_envelopes: object " + o.name + " part " + std::to_string(p));
 }
 
 bool caution_for(const context::SemanticContext& c, const std::string& label) {
-  const std::string l = lower(label);
-  return std::any_of(c.caution.begin(), c.caution.end(), [&](const context::CautionEntry& e) { return e.caution && lower(e.object) == l; });
+  return std::any_of(c.caution.begin(), c.caution.end(),
+                     [&](const context::CautionEntry& e) { return e.caution && same_label(e.object, label); });
 }
 
 std::vector<context::SpatialRelation> unsafe_relations_for(const context::SemanticContext& c, const std::string& label) {
-  const std::string l = lower(label);
   std::vector<context::SpatialRelation> out;
   for (const auto& u : c.unsafe_relations) {
-    if (lower(u.object) == l && std::find(out.begin(), out.end(), u.relation) == out.end()) out.push_back(u.relation);
+    if (same_label(u.object, label) && std::find(out.begin(), out.end(), u.relation) == out.end()) out.push_back(u.relation);
   }
   return out;
 }
 
 }  // namespace
+
+bool same_label(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](unsigned char x, unsigned char y) {
+           return std::tolower(x) == std::tolower(y);
+         });
+}
 
 std::string SemanticEnvelope::name() const { return object + "_" + std::string(context::to_string(relation)); }
 

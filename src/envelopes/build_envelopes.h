@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "envelopes/envelope_fitter.h"
@@ -47,7 +48,12 @@ struct EnvelopeSettings {
   RelationSettings relations;
 };
 
-// Labels match case-insensitively. An object whose label the context does not mention gets no
+// How a context's object labels are matched to the objects' labels: case-insensitively, otherwise
+// as written. Every check of a context against a scene must use this, or it disagrees with the
+// envelopes built here.
+bool same_label(std::string_view a, std::string_view b);
+
+// Labels match by same_label. An object whose label the context does not mention gets no
 // semantic envelope but always an environment envelope. Throws std::invalid_argument naming the
 // object for a part with fewer than 4 points or non-finite coordinates, or duplicate names.
 Envelopes build_envelopes(const std::vector<ObjectPoints>& objects, const context::SemanticContext& context,

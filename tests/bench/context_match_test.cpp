@@ -82,6 +82,14 @@ TEST(ContextMatch, ALabelTheContextDoesNotNameGetsAWarnedConservativeDefault) {
   EXPECT_EQ(c.warnings, m.warnings);
 }
 
+TEST(ContextMatch, LabelsMatchAsTheEnvelopeStageMatchesThem) {
+  // Letter case does not count there; a label written with spaces around it gets no envelope
+  // there, so here it does not name the object either, and the object gets the default.
+  auto c = context_for("cup of water", {"BOOKS", " laptop "});
+  const auto m = match_context_to_episode(c, "cup of water", scene_objects({"laptop", "books"}), "ctx.json");
+  EXPECT_EQ(m.defaulted_labels, std::vector<std::string>{"laptop"});
+}
+
 TEST(ContextMatch, AnUnknownLabelIsConstrainedToo) {
   auto c = context_for("cup of water", {"books"});
   match_context_to_episode(c, "cup of water", scene_objects({"books", "flux capacitor"}), "ctx.json");
