@@ -81,6 +81,10 @@ std::string holder_pid(int fd) {
 
 }  // namespace
 
+bool is_semsafe_entry(const std::string& name) {
+  return name == kOutputMarkerFile || name == kOutputLockFile || temporary_owner(name) >= 0;
+}
+
 int remove_stale_temporaries(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return 0;

@@ -58,6 +58,10 @@ class OutputDir {
 // Removes temporaries of this path that dead processes left (PATH.tmp.<pid>).
 void check_output_file(const std::string& path, bool overwrite);
 
+// Whether a file or folder name is one of ours: the output marker or lock, or a temporary named
+// NAME.tmp.<pid> / NAME.partial-<pid> (of any process, live or dead).
+bool is_semsafe_entry(const std::string& name);
+
 // Removes the entries below `dir` (recursively, not following links) named like our temporaries,
 // NAME.tmp.<pid> or NAME.partial-<pid>, whose process is gone; returns how many. Another live
 // process's temporaries and every other file are left alone.

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "core/io.h"
+#include "core/output_dir.h"
 #include "render/renderer.h"
 #include "sim/sim_model.h"
 
@@ -135,9 +136,7 @@ void check_dataset_target(const fs::path& target) {
   if (!fs::is_directory(target, ec)) throw RenderError(target.string() + ": exists and is not a folder (nothing was changed)");
   for (const auto& entry : fs::directory_iterator(target)) {
     const std::string name = entry.path().filename().string();
-    const bool ours = is_dataset_entry(name) || name.rfind(".semsafe-output.", 0) == 0 ||
-                      name.find(".partial-") != std::string::npos || name.find(".tmp.") != std::string::npos;
-    if (!ours)
+    if (!is_dataset_entry(name) && !core::is_semsafe_entry(name))
       throw RenderError(target.string() + ": holds '" + name +
                         "', which is not part of a semsafe dataset (give a new or empty folder; nothing was changed)");
   }
