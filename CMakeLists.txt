@@ -27,10 +27,11 @@ include(GoogleTest)
 # Where the CLI and the tests find models/ and scenes/ unless SEMSAFE_DATA_DIR is set.
 set(SEMSAFE_SOURCE_DATA_DIR "${CMAKE_SOURCE_DIR}")
 
-# Libraries, in data-flow order: core -> sim -> render -> robot -> perception -> context -> filter -> llm -> bench.
+# Libraries, in data-flow order: core -> sim -> render -> robot -> perception -> context -> filter -> loop -> llm -> bench.
 add_subdirectory(src)
 add_subdirectory(llm)
 add_subdirectory(filter)
+add_subdirectory(src/loop)   # the control loop: operator -> diff IK -> filter -> backend
 add_subdirectory(bench)
 add_subdirectory(src/cli)
 

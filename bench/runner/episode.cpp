@@ -1,7 +1,5 @@
 #include "bench/runner/episode.h"
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -11,50 +9,17 @@
 #include <vector>
 
 #include "bench/runner/episode_log.h"
+#include "bench/runner/episode_observers.h"
+#include "bench/runner/episode_world.h"
 #include "bench/runner/ground_truth_context.h"
-#include "bench/runner/ground_truth_objects.h"
 #include "bench/runner/operator_factory.h"
 #include "core/io.h"
 #include "core/key_check.h"
-#include "filter/safety_filter.h"
-#include "filter/semantic_adapter.h"
-#include "filter/tracking_monitor.h"
+#include "loop/control_loop.h"
 #include "robot/backend_config.h"
-#include "robot/mujoco_backend.h"
-#include "sim/sim_model.h"
 
 namespace semsafe::runner {
 namespace {
-
-using filter::Vector7d;
-
-Vector7d to_vec(const robot::Joints& a) { return Eigen::Map<const Vector7d>(a.data()); }
-robot::Joints to_joints(const Vector7d& v) {
-  robot::Joints a;
-  for (int j = 0; j < 7; ++j) a[j] = v[j];
-  return a;
-}
-std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-// The held object as the filter sees it: each part's bounding box in the TCP frame.
-filter::HeldObject filter_held_object(const sim::HeldObject& held) {
-  std::vector<filter::HeldPartBox> boxes;
-  for (const auto& p : held.parts) {
-    filter::HeldPartBox b;
-    b.center_tcp = p.pose.translation();
-    b.rotation_tcp = p.pose.linear();
-    b.half_extents = p.size;   // box/ellipsoid half-extents; cylinder (r, r, h/2); sphere (r, r, r)
-    boxes.push_back(b);
-  }
-  return filter::make_held_object(held.name, boxes);
-}
-
-context::SemanticContext geometric_only(context::SemanticContext c) {
-  c.unsafe_relations.clear();
-  c.caution.clear();
-  c.rotation = context::Rotation::kFree;
-  return c;
-}
 
 double json_number(const nlohmann::json& j, const char* key, double fallback, const std::string& where) {
   if (!j.contains(key)) return fallback;
@@ -79,9 +44,6 @@ void check_keys(const nlohmann::json& j, const std::vector<std::string_view>& kn
 
 // Longest episode a configuration may ask for: 24 h at 45 Hz (Table III's are 10 min); more is a typo.
 constexpr double kMaxSteps = 24 * 3600 * 45;
-
-// A barrier that cannot be evaluated (NaN) counts as violated in the statistics, never as far away.
-double nan_as_violated(double h) { return std::isnan(h) ? -std::numeric_limits<double>::infinity() : h; }
 
 bool json_bool(const nlohmann::json& j, const char* key, bool fallback, const std::string& where) {
   if (!j.contains(key)) return fallback;
@@ -140,54 +102,6 @@ std::string summary_csv(const nlohmann::json& s) {
     values += field(columns[i].second);
   }
   return header + "\n" + values + "\n";
-}
-
-// The filter's barriers that are negative at q, as {"barrier": name, "h": value}, most negative first.
-nlohmann::json barriers_below_zero(const filter::SafetyFilter& f, const Vector7d& q) {
-  std::vector<double> h;
-  f.evaluate(q, h);
-  std::vector<std::pair<double, std::string>> below;
-  for (size_t g = 0; g < h.size(); ++g)
-    if (!(h[g] >= 0.0)) below.emplace_back(h[g], f.group_names()[g]);
-  std::sort(below.begin(), below.end());
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& [value, name] : below) out.push_back({{"barrier", name}, {"h", nan_as_violated(value)}});
-  return out;
-}
-
-// Smallest semantic or environment h in group_h (the barriers the audit found going negative).
-double min_sem_env(const filter::SafetyFilter& f, const std::vector<double>& group_h) {
-  double m = std::numeric_limits<double>::infinity();
-  for (size_t g = 0; g < group_h.size(); ++g) {
-    const std::string& n = f.group_names()[g];
-    if (n.rfind("h_sem_", 0) == 0 || n.rfind("h_env_", 0) == 0) m = std::min(m, nan_as_violated(group_h[g]));
-  }
-  return m;
-}
-
-nlohmann::json bool_joints(const std::array<bool, 7>& b) {
-  nlohmann::json out = nlohmann::json::array();
-  for (int j = 0; j < 7; ++j)
-    if (b[j]) out.push_back(j + 1);
-  return out;
-}
-
-// How the simulated servos got to this step: which joints saturated, touched a limit, had their
-// reference clamped; arm contacts. Empty for other backends.
-nlohmann::json servo_diagnostics(const robot::RobotBackend& backend) {
-  const auto* mj = dynamic_cast<const robot::MujocoBackend*>(&backend);
-  if (!mj) return nlohmann::json::object();
-  const auto& d = mj->last_tick();
-  nlohmann::json out = {{"saturated", bool_joints(d.saturated)}, {"at_limit", bool_joints(d.at_limit)},
-                        {"ref_clamped", bool_joints(d.reference_clamped)}, {"ctrl_clamped", bool_joints(d.ctrl_clamped)},
-                        {"force_ratio", std::vector<double>(d.max_force_ratio.begin(), d.max_force_ratio.end())},
-                        {"contacts", d.arm_contacts}};
-  if (!d.first_contact.empty()) {
-    out["contact"] = d.first_contact;
-    out["contact_in_a"] = d.contact_in_a;
-    out["contact_in_b"] = d.contact_in_b;
-  }
-  return out;
 }
 
 }  // namespace
@@ -276,243 +190,126 @@ CaseSource case_source(const EpisodeConfig& config, const std::string& out_dir) 
   return c;
 }
 
-EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir, const CaseInputs* shared) {
-  // Scene, model, envelopes and context: everything that can fail on bad input comes first.
-  const auto scene = sim::load_scene(config.scene, config.seed);
-  const auto held = sim::load_held_object(config.held);
-  const auto sim_model = sim::SimModel::build(scene, held);
-  const CaseSource source = case_source(config, out_dir);
-  std::optional<CaseInputs> own;
-  if (!shared) own = prepare_case_inputs(scene, source);
-  const CaseInputs& inputs = shared ? *shared : *own;
-  const auto& context = inputs.context;
-  const auto& env = inputs.envelopes;
-  std::vector<std::string> warnings = inputs.warnings;
-  // Ground truth exists only in simulation: on the real arm the scene description is what the
-  // user described, and its labels need not be in the labelled dataset.
-  const bool simulated = config.robot.backend == "mujoco";
-  const auto truth =
-      simulated ? ground_truth_context(source.cases_path, config.held, scene.labels()) : context::SemanticContext{};
-  std::optional<GroundTruthChecker> checker;
-  if (simulated) checker.emplace(scene, held, truth, config.violations);
+namespace {
 
-  // The configured backend: the simulated arm, or the real FR3 with the same filter and context.
-  const std::unique_ptr<robot::RobotBackend> backend = robot::make_backend(config.robot, sim_model.get());
-  // The simulated servos' per-tick diagnostics go only into the step log ("servo").
-  if (auto* mj = dynamic_cast<robot::MujocoBackend*>(backend.get())) mj->set_tick_diagnostics(config.log_steps);
-  const double dt = backend->control_period_s();
-  filter::FilterSettings settings = config.filter_settings;
-  settings.dt_s = dt;
-  const auto held_for_filter = filter_held_object(held);
-  // The semantic filter always runs to report every barrier; it acts only in semantic mode.
-  filter::SafetyFilter semantic(settings, filter::make_filter_scene(env, context, settings, held_for_filter));
-  std::optional<filter::SafetyFilter> geometric;   // the nominal filter, built only when it acts
-  if (config.filter == FilterMode::kGeometric) {
-    envelopes::Envelopes geometric_env = env;
-    geometric_env.semantic.clear();
-    geometric.emplace(settings,
-                      filter::make_filter_scene(geometric_env, geometric_only(context), settings, held_for_filter));
-  }
-  filter::SafetyFilter& acting = geometric ? *geometric : semantic;
-  const bool filtering = config.filter != FilterMode::kNone && !config.monitor;
+nlohmann::json to_json(const loop::LoopTiming& t) {
+  return {{"control_period_s", t.control_period_s}, {"late_steps", t.late_steps},
+          {"missed_deadlines", t.missed_deadlines}, {"compute_us_p50", t.compute_us_p50},
+          {"compute_us_p99", t.compute_us_p99}, {"compute_us_max", t.compute_us_max},
+          {"tick_interval_max_s", t.tick_interval_max_s}};
+}
 
-  filter::DiffIk ik(config.ik);
-  filter::Fr3Kinematics kin;
-  const Vector7d q0 = to_vec(backend->read_state().q);
-  kin.update(q0);
-  // Forward invariance needs a safe start: a layout that starts inside a true unsafe region would
-  // count the escape as the filter's violation. Reported, not hidden.
-  const std::vector<std::string> start_violates = checker ? checker->check(q0).kinds() : std::vector<std::string>{};
-  if (!start_violates.empty())
-    warnings.push_back("the episode starts in violation (" + nlohmann::json(start_violates).dump() + ")");
-  // Invariance holds only from inside the safe set: a start inside the filter's own (margin-grown)
-  // envelopes is not a violation of the truth, but the filter must first push out of it. Reported.
-  const nlohmann::json start_inside = barriers_below_zero(semantic, q0);
-  if (!start_inside.empty())
-    warnings.push_back("the episode starts inside the filter's own envelopes (h < 0): " + start_inside.dump());
-  semantic.capture_desired_rotation(q0);
-  if (geometric) geometric->capture_desired_rotation(q0);
-  const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s};
-  const std::unique_ptr<Operator> teleop =
-      make_operator(operator_spec, scene, kin.origin(filter::kFrameTcp), config.seed);
+// The tracking monitor's first fault as the summary reports it (null: none), with its warning.
+nlohmann::json tracking_fault_json(const loop::ControlLoop& control, const filter::SafetyFilter* acting,
+                                   double fault_t_s, std::vector<std::string>& warnings) {
+  const filter::TrackingMonitor* tracker = control.tracking_monitor();
+  if (!tracker || !tracker->tripped()) return nullptr;
+  nlohmann::json f = {{"step", tracker->fault_step()}, {"t", fault_t_s}, {"kind", filter::to_string(tracker->fault())},
+                      {"value", tracker->fault_value()}};
+  if (tracker->fault_joint() >= 0) f["joint"] = tracker->fault_joint() + 1;
+  if (tracker->fault_group() >= 0) f["barrier"] = acting->group_names()[tracker->fault_group()];
+  warnings.push_back("tracking fault at step " + std::to_string(tracker->fault_step()) + " (" +
+                     filter::to_string(tracker->fault()) + "): the arm did not do what the filter certified; "
+                     "stopped for the rest of the episode");
+  return f;
+}
 
-  core::make_directories(out_dir);
-  std::unique_ptr<EpisodeLog> log;
-  if (config.log_steps) log = std::make_unique<EpisodeLog>(out_dir + "/steps.jsonl");
-  BarrierStats stats;
-  ViolationCounts violations;
-  double time_to_goal_s = -1.0;
-  std::vector<double> solve_us, step_us, deviation, angular_speed;
-  auto result = acting.make_result();
-  std::vector<double> group_h;
-  int relaxed = 0, stops = 0;
-  Eigen::Matrix3d R_prev = kin.rotation(filter::kFrameTcp);
-  // Tracking diagnostics (logged): the previous step's certified command, and the smallest
-  // sem/env h it would have produced with perfect tracking (the barriers evaluated at q + u dt).
-  Vector7d u_cert_prev = Vector7d::Zero();
-  double h_ideal_next = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> group_h_ideal;
-  // The tracking monitor (filter/tracking_monitor.h) guards every filtered run: it latches on the
-  // first departure and the loop then decelerates to a stop and stays stopped.
-  std::optional<filter::TrackingMonitor> tracker;
-  if (filtering) tracker.emplace();
-  std::vector<double> acting_h;
-  int tracking_fault_steps = 0;
-  double tracking_fault_t = 0.0;
-
-  for (int step = 0; step < config.steps; ++step) {
-    const auto state = backend->read_state();
-    const Vector7d q = to_vec(state.q);
-    kin.update(q);
-    const Eigen::Vector3d tcp = kin.origin(filter::kFrameTcp);
-    const Twist twist = teleop->command(tcp, dt);
-    filter::Vector6d xdot;
-    xdot << twist.linear, twist.angular;
-    const Vector7d u_cmd = ik.solve(q, xdot);
-
-    Vector7d u_cert = u_cmd;
-    if (config.filter != FilterMode::kNone) {
-      acting.certify(q, u_cmd, result);
-      if (filtering) u_cert = result.u_cert;
-      relaxed += result.status == filter::FilterStatus::kRelaxed;
-      stops += result.status == filter::FilterStatus::kSafeStop;
-      solve_us.push_back(result.solve_us);
-      step_us.push_back(result.step_us);
-    }
-    semantic.evaluate(q, group_h);
-    bool tracking_fault = false;
-    if (tracker) {
-      if (geometric) geometric->evaluate(q, acting_h);
-      if (tracker->observe(q, geometric ? acting_h : group_h, dt)) {
-        if (tracking_fault_steps == 0) tracking_fault_t = state.time_s;
-        u_cert = tracker->stop_command(dt);
-        tracking_fault = true;
-        ++tracking_fault_steps;
-      }
-      tracker->sent(u_cert, !tracking_fault && result.status == filter::FilterStatus::kCertified);
-    }
-
-    const Eigen::Matrix3d R = kin.rotation(filter::kFrameTcp);
-    const double omega = Eigen::AngleAxisd(R * R_prev.transpose()).angle() / dt;
-    R_prev = R;
-    if (step > 0) angular_speed.push_back(omega);
-    deviation.push_back((u_cert - u_cmd).norm());
-    const StepViolations violated = checker ? checker->check(q) : StepViolations{};
-    violations.add(violated);
-    if (time_to_goal_s < 0 && teleop->finished()) time_to_goal_s = state.time_s;
-    for (size_t g = 0; g < semantic.group_names().size(); ++g)
-      stats.add(semantic.group_names()[g], nan_as_violated(group_h[g]));
-    if (!log) {
-      backend->send_velocity(to_joints(u_cert));
-      backend->wait_for_tick();
-      continue;
-    }
-
-    nlohmann::json row;
-    row["t"] = state.time_s;
-    row["q"] = to_std(q);
-    row["tcp"] = {tcp.x(), tcp.y(), tcp.z()};
-    const Eigen::Quaterniond quat(R);
-    row["tcp_quat"] = {quat.w(), quat.x(), quat.y(), quat.z()};
-    row["tcp_angular_speed"] = omega;
-    row["u_cmd"] = to_std(u_cmd);
-    row["u_cert"] = to_std(u_cert);
-    row["dq"] = to_std(to_vec(state.dq));
-    // Every row has the same fields (null before the first tick).
-    row["track_err_inf"] = step > 0 ? nlohmann::json((to_vec(state.dq) - u_cert_prev).lpNorm<Eigen::Infinity>()) : nullptr;
-    row["h_ideal_err"] = step > 0 ? nlohmann::json(min_sem_env(semantic, group_h) - h_ideal_next) : nullptr;
-    row["servo"] = servo_diagnostics(*backend);
-    semantic.evaluate(q + u_cert * dt, group_h_ideal);
-    h_ideal_next = min_sem_env(semantic, group_h_ideal);
-    u_cert_prev = u_cert;
-    if (config.filter != FilterMode::kNone) {
-      row["status"] = tracking_fault ? "tracking_fault" : filter::to_string(result.status);
-      if (tracking_fault) row["reason"] = filter::to_string(tracker->fault());
-      else if (result.status != filter::FilterStatus::kCertified) row["reason"] = result.reason;
-      if (tracker)
-        row["track_mean_err"] = std::isnan(tracker->last_velocity_error()) ? nlohmann::json(nullptr)
-                                                                           : nlohmann::json(tracker->last_velocity_error());
-      row["u_filter"] = to_std(result.u_cert);
-      row["slack_sem"] = result.slack_sem;
-      row["slack_env"] = result.slack_env;
-      row["solve_us"] = result.solve_us;
-      row["candidates"] = result.num_candidates;
-      nlohmann::json active = nlohmann::json::array();
-      for (const auto& r : result.rows)
-        if (r.active) active.push_back(*r.name);
-      row["active"] = active;
-    }
-    for (size_t g = 0; g < semantic.group_names().size(); ++g) row[semantic.group_names()[g]] = group_h[g];
-    if (checker) row["violates"] = violated.kinds();
-    if (step == 0 && !warnings.empty()) row["warnings"] = warnings;   // the log says what the summary says
-    log->write(row);
-
-    backend->send_velocity(to_joints(u_cert));
-    backend->wait_for_tick();
-  }
-  if (log) log->finish();
-  if (config.log_angular_speed)
-    core::write_file_atomic(out_dir + "/angular_speed.json", nlohmann::json(angular_speed).dump() + "\n");
-
+// Writes summary.csv, context.json, config.json and summary.json (last: its presence marks a
+// complete episode) and returns the summary.
+EpisodeSummary write_summary(const EpisodeConfig& config, const EpisodeWorld& world, const loop::ControlLoop& control,
+                             const loop::Operator& op, const EpisodeStatsObserver& stats,
+                             const ViolationCounts* violations, std::vector<std::string> warnings,
+                             const std::string& out_dir) {
+  const CaseInputs& inputs = *world.inputs;
   nlohmann::json pipeline_used = to_json(config.pipeline);
   if (!config.context_path.empty()) pipeline_used["context"] = "file " + config.context_path;
-  nlohmann::json fault_json = nullptr;
-  if (tracker && tracker->tripped()) {
-    fault_json = {{"step", tracker->fault_step()}, {"t", tracking_fault_t}, {"kind", filter::to_string(tracker->fault())},
-                  {"value", tracker->fault_value()}};
-    if (tracker->fault_joint() >= 0) fault_json["joint"] = tracker->fault_joint() + 1;
-    if (tracker->fault_group() >= 0) fault_json["barrier"] = acting.group_names()[tracker->fault_group()];
-    warnings.push_back("tracking fault at step " + std::to_string(tracker->fault_step()) + " (" +
-                       filter::to_string(tracker->fault()) + "): the arm did not do what the filter certified; "
-                       "stopped for the rest of the episode");
-  }
+  const nlohmann::json fault_json =
+      tracking_fault_json(control, world.acting(config.filter), stats.tracking_fault_t_s, warnings);
+  if (stats.operator_stops > 0)
+    warnings.push_back("the operator asked to stop on " + std::to_string(stats.operator_stops) + " steps");
   EpisodeSummary s;
-  s.relaxed_steps = relaxed;
-  s.safe_stops = stops;
-  s.violations = violations;
+  s.relaxed_steps = stats.relaxed;
+  s.safe_stops = stats.safe_stops;
+  if (violations) s.violations = *violations;
   double deviation_mean = 0.0;
-  for (double d : deviation) deviation_mean += d / static_cast<double>(deviation.size());
-  s.min_h_sem = stats.min_with_prefix("h_sem_");
-  s.min_h_env = stats.min_with_prefix("h_env_");
-  s.min_h_self = stats.min_with_prefix("h_self_");
-  s.min_h_lim = stats.min_with_prefix("h_lim_");
+  for (double d : stats.deviation) deviation_mean += d / static_cast<double>(stats.deviation.size());
+  s.min_h_sem = stats.barriers.min_with_prefix("h_sem_");
+  s.min_h_env = stats.barriers.min_with_prefix("h_env_");
+  s.min_h_self = stats.barriers.min_with_prefix("h_self_");
+  s.min_h_lim = stats.barriers.min_with_prefix("h_lim_");
   // null: the kind never came near (+inf); "nan": some barrier could not be evaluated (violated).
   auto json_min = [](double v) {
     if (std::isfinite(v)) return nlohmann::json(v);
     return v < 0 ? nlohmann::json("nan") : nlohmann::json(nullptr);
   };
   nlohmann::json minima;
-  for (const auto& [name, h] : stats.minima()) minima[name] = json_min(h);
-  s.json = {{"scene", scene.name}, {"seed", config.seed}, {"held", config.held},
+  for (const auto& [name, h] : stats.barriers.minima()) minima[name] = json_min(h);
+  const double dt = control.control_period_s();
+  s.json = {{"scene", world.scene.name}, {"seed", config.seed}, {"held", config.held},
             {"filter", to_string(config.filter)}, {"monitor", config.monitor},
-            {"model", sim_model->identity()}, {"backend", backend->name()}, {"steps", config.steps},
+            {"model", world.sim_model->identity()}, {"backend", world.backend->name()}, {"steps", config.steps},
             {"control_period_s", dt},
             {"operator", config.operator_kind},
-            {"waypoints", teleop->waypoints_total()}, {"waypoints_reached", teleop->waypoints_reached()},
-            {"relaxed_steps", relaxed}, {"safe_stops", stops},
-            {"tracking_faults", tracking_fault_steps}, {"tracking_fault", fault_json},
-            {"violations", checker ? violations.to_json() : nlohmann::json(nullptr)},   // null: no ground truth
-            {"task_completion", teleop->waypoints_total() > 0 ? static_cast<double>(teleop->waypoints_reached()) /
-                                                                    static_cast<double>(teleop->waypoints_total())
-                                                              : 0.0},
-            {"time_to_goal_s", time_to_goal_s >= 0 ? nlohmann::json(time_to_goal_s) : nlohmann::json(nullptr)},
+            {"waypoints", op.waypoints_total()}, {"waypoints_reached", op.waypoints_reached()},
+            {"relaxed_steps", stats.relaxed}, {"safe_stops", stats.safe_stops},
+            {"tracking_faults", stats.tracking_fault_steps}, {"tracking_fault", fault_json},
+            {"operator_stops", stats.operator_stops},
+            {"violations", violations ? violations->to_json() : nlohmann::json(nullptr)},   // null: no ground truth
+            {"task_completion", op.waypoints_total() > 0 ? static_cast<double>(op.waypoints_reached()) /
+                                                               static_cast<double>(op.waypoints_total())
+                                                         : 0.0},
+            {"time_to_goal_s", stats.time_to_goal_s >= 0 ? nlohmann::json(stats.time_to_goal_s) : nlohmann::json(nullptr)},
             {"deviation_mean", deviation_mean},
             {"min_h", {{"sem", json_min(s.min_h_sem)}, {"env", json_min(s.min_h_env)},
                        {"self", json_min(s.min_h_self)}, {"lim", json_min(s.min_h_lim)}}},
             {"min_h_by_barrier", minima},
-            {"solve_us", to_json(percentiles(solve_us))}, {"filter_step_us", to_json(percentiles(step_us))},
-            {"deviation_norm", to_json(percentiles(deviation))},
-            {"tcp_angular_speed", to_json(percentiles(angular_speed))},
-            {"num_semantic_envelopes", env.semantic.size()}, {"num_environment_envelopes", env.environment.size()},
-            {"pipeline", pipeline_used}, {"start_violates", start_violates}, {"start_inside_envelopes", start_inside},
+            {"solve_us", to_json(percentiles(stats.solve_us))}, {"filter_step_us", to_json(percentiles(stats.step_us))},
+            {"deviation_norm", to_json(percentiles(stats.deviation))},
+            {"tcp_angular_speed", to_json(percentiles(stats.angular_speed))},
+            {"loop_timing", to_json(control.timing())},
+            {"num_semantic_envelopes", inputs.envelopes.semantic.size()},
+            {"num_environment_envelopes", inputs.envelopes.environment.size()},
+            {"pipeline", pipeline_used}, {"start_violates", world.start_violates}, {"start_inside_envelopes", world.start_inside},
             {"context_defaults", inputs.context_defaults}, {"warnings", warnings},
             // the context's conservative fallback decisions, by cause (llm/context/semantic_context.h)
-            {"context_fallbacks", context::fallback_summary(context)}};
+            {"context_fallbacks", context::fallback_summary(inputs.context)}};
   core::write_file_atomic(out_dir + "/summary.csv", summary_csv(s.json));
-  core::write_file_atomic(out_dir + "/context.json", context::to_json(context).dump(2) + "\n");
-  core::write_file_atomic(out_dir + "/config.json", to_json(config).dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/context.json", context::to_json(inputs.context).dump(2) + "\n");
+  core::write_file_atomic(out_dir + "/config.json", runner::to_json(config).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/summary.json", s.json.dump(2) + "\n");
   return s;
+}
+
+}  // namespace
+
+EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir, const CaseInputs* shared) {
+  const std::unique_ptr<EpisodeWorld> world = build_episode_world(config, out_dir, shared);
+  const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s};
+  const std::unique_ptr<loop::Operator> op = make_operator(operator_spec, world->scene, world->tcp_start, config.seed);
+  std::vector<std::string> warnings = world->warnings;
+
+  core::make_directories(out_dir);
+  loop::ControlLoop control(world->loop_parts(config), loop_settings(config));
+  // Observers, in order: the ground truth first (the step log reports its verdict), then the
+  // statistics (the log reports the angular speed), then the log.
+  std::optional<GroundTruthObserver> truth;
+  if (world->checker) {
+    truth.emplace(*world->checker);
+    control.add_observer(*truth);
+  }
+  EpisodeStatsObserver stats(*world->semantic, *op, control.control_period_s());
+  control.add_observer(stats);
+  std::optional<StepLogObserver> log;
+  if (config.log_steps) {
+    log.emplace(out_dir + "/steps.jsonl", *world->semantic, stats, truth ? &*truth : nullptr, *world->backend,
+                warnings);
+    control.add_observer(*log);
+  }
+  control.run(*op, config.steps);
+  if (log) log->finish();
+  if (config.log_angular_speed)
+    core::write_file_atomic(out_dir + "/angular_speed.json", nlohmann::json(stats.angular_speed).dump() + "\n");
+  return write_summary(config, *world, control, *op, stats, truth ? &truth->counts() : nullptr, warnings, out_dir);
 }
 
 }  // namespace semsafe::runner

@@ -40,6 +40,7 @@ struct EpisodeWorld {
   std::unique_ptr<filter::SafetyFilter> geometric;   // filter geometric only
   std::vector<std::string> start_violates;   // true regions the start is in (simulation)
   nlohmann::json start_inside;               // the filter's own envelopes the start is in: [{barrier, h}]
+  Eigen::Vector3d tcp_start = Eigen::Vector3d::Zero();   // m, world: where scripted operators plan from
 
   // The filter that acts on the commands (null: filter none).
   filter::SafetyFilter* acting(FilterMode mode) const;

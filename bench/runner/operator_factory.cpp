@@ -11,7 +11,7 @@ constexpr const char kTaskPrefix[] = "task:";
 
 std::string operator_kinds() { return "teleop, adversarial, task:<name> with <name> one of " + task_names(); }
 
-std::unique_ptr<Operator> make_operator(const OperatorSpec& spec, const sim::SceneDescription& scene,
+std::unique_ptr<loop::Operator> make_operator(const OperatorSpec& spec, const sim::SceneDescription& scene,
                                         const Eigen::Vector3d& tcp_start, std::uint64_t seed) {
   if (spec.kind == "teleop")
     return std::make_unique<ScriptedTeleoperator>(crossing_waypoints(scene, tcp_start, seed), spec.teleop, seed);

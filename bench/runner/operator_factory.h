@@ -22,7 +22,7 @@ struct OperatorSpec {
 
 // The operator for a scene, from the TCP's start position; throws robot::ConfigError naming the
 // kind when it is unknown.
-std::unique_ptr<Operator> make_operator(const OperatorSpec& spec, const sim::SceneDescription& scene,
+std::unique_ptr<loop::Operator> make_operator(const OperatorSpec& spec, const sim::SceneDescription& scene,
                                         const Eigen::Vector3d& tcp_start, std::uint64_t seed);
 
 // The kinds make_operator accepts, for messages and --help.

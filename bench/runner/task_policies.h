@@ -45,7 +45,7 @@ TaskPlan make_task_plan(const std::string& task, const sim::SceneDescription& sc
 // no wrist rotation: a policy carrying an object holds it steady. Waypoints it gives up on count
 // as passed, not reached. waypoints_total/reached count the plan's waypoints (for a cyclic plan:
 // its goal waypoints, so waypoints_reached is the number of completed placements).
-class TaskPolicy final : public Operator {
+class TaskPolicy final : public ScriptedOperator {
  public:
   TaskPolicy(TaskPlan plan, const TeleopSettings& settings, std::uint64_t seed);
 

@@ -10,14 +10,12 @@
 #include <random>
 #include <vector>
 
+#include "loop/control_loop.h"
 #include "sim/scene.h"
 
 namespace semsafe::runner {
 
-struct Twist {
-  Eigen::Vector3d linear = Eigen::Vector3d::Zero();    // m/s, world frame
-  Eigen::Vector3d angular = Eigen::Vector3d::Zero();   // rad/s, world frame
-};
+using Twist = loop::Twist;
 
 struct TeleopSettings {
   double gain_per_s = 2.0;            // twist = gain * (waypoint - tcp), then saturated
@@ -38,17 +36,18 @@ struct TeleopSettings {
 std::vector<Eigen::Vector3d> crossing_waypoints(const sim::SceneDescription& scene, const Eigen::Vector3d& start,
                                                 std::uint64_t seed);
 
-// What drives an episode: a twist per control step from the current TCP position.
-class Operator {
+// A scripted operator of the control loop: a twist per control step from the current TCP position
+// alone. finished(): past its last waypoint (reached or given up).
+class ScriptedOperator : public loop::Operator {
  public:
-  virtual ~Operator() = default;
+  using loop::Operator::command;
+  loop::Command command(const loop::Observation& obs, double dt) final {
+    return loop::Command::of_twist(command(obs.tcp, dt));
+  }
   virtual Twist command(const Eigen::Vector3d& tcp, double dt) = 0;
-  virtual std::size_t waypoints_total() const { return 0; }
-  virtual std::size_t waypoints_reached() const { return 0; }
-  virtual bool finished() const { return false; }   // past its last waypoint (reached or given up)
 };
 
-class ScriptedTeleoperator final : public Operator {
+class ScriptedTeleoperator final : public ScriptedOperator {
  public:
   ScriptedTeleoperator(std::vector<Eigen::Vector3d> waypoints, const TeleopSettings& settings, std::uint64_t seed);
 
@@ -76,7 +75,7 @@ class ScriptedTeleoperator final : public Operator {
 // Random and adversarial commands for invariance tests: segments of 0.3 to 1.5 s, each either a
 // random direction or a dash straight at a random object (at, above or below it), at up to
 // max_speed, with random wrist rotation; no low-pass filter, so commands change abruptly.
-class AdversarialOperator final : public Operator {
+class AdversarialOperator final : public ScriptedOperator {
  public:
   AdversarialOperator(const sim::SceneDescription& scene, double max_speed_m_s, double max_rotation_rad_s,
                       std::uint64_t seed);

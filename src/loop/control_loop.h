@@ -65,8 +65,9 @@ struct Observation {
 };
 
 // What went to the robot at a step, and why.
+// In monitor mode it is the status the filter would have had; the command sent was u_cmd.
 enum class StepStatus : std::uint8_t {
-  kUnfiltered,      // no acting filter (filter none, or monitor mode)
+  kUnfiltered,      // no filter ran
   kCertified, kRelaxed, kSafeStop,   // the filter's status (filter/safety_filter.h)
   kTrackingFault,   // the tracking monitor tripped: decelerating, latched
 };
@@ -79,6 +80,7 @@ struct StepRecord {
   std::string stop_reason;
   Vector7d u_cmd = Vector7d::Zero();    // uncertified joint velocity (IK output, operator's dq, stop ramp)
   Vector7d u_sent = Vector7d::Zero();   // what the backend received
+  bool enforced = false;          // a filter acted on u_cmd (not monitor mode, not unfiltered)
   StepStatus status = StepStatus::kUnfiltered;
   // The filter's result this step (acting, or the monitored filter in monitor mode); null if none ran.
   const filter::FilterResult* filter_result = nullptr;
