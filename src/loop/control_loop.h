@@ -73,6 +73,8 @@ enum class StepStatus : std::uint8_t {
 };
 const char* to_string(StepStatus s);   // "unfiltered", "certified", "relaxed", "safe_stop", "tracking_fault"
 
+// Valid during StepObserver::on_step and Operator::outcome: the loop reuses it and what its
+// pointers show from step to step.
 struct StepRecord {
   Observation obs;
   Command::Kind command_kind = Command::Kind::kTwist;
