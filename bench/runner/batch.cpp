@@ -32,7 +32,7 @@ nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse
 
 // What must agree between two runs of one episode (timings are left out).
 nlohmann::json deterministic_part(nlohmann::json s) {
-  for (const char* key : {"solve_us", "filter_step_us"}) s.erase(key);
+  for (const char* key : {"solve_us", "filter_step_us", "loop_timing"}) s.erase(key);
   return s;
 }
 

@@ -108,8 +108,8 @@ void StepLogObserver::on_step(const loop::StepRecord& r) {
   reported_.evaluate(r.obs.q + r.u_sent * dt_s_, group_h_ideal_);
   h_ideal_next_ = min_sem_env(reported_, group_h_ideal_);
   u_sent_prev_ = r.u_sent;
-  if (r.operator_stop) row["operator_stop"] = r.stop_reason;
-  if (r.late || r.missed_deadline) row["timing"] = {{"compute_us", r.compute_us}, {"tick_interval_s", r.tick_interval_s}};
+  row["operator_stop"] = r.operator_stop ? nlohmann::json(r.stop_reason) : nlohmann::json(nullptr);
+  row["compute_us"] = r.compute_us;   // operator + IK + filter + monitor (LoopTiming counts the late ones)
   if (const filter::FilterResult* f = r.filter_result) {
     const bool fault = r.status == loop::StepStatus::kTrackingFault;
     row["status"] = fault ? "tracking_fault" : filter::to_string(f->status);

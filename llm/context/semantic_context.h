@@ -15,8 +15,8 @@
 
 namespace semsafe::context {
 
-// The twelve spatial relations of the filter. Their geometric meaning (which envelope each one
-// becomes) is defined in src/envelopes/spatial_relations.h.
+// The twelve spatial relations of the filter. Their regions are defined once, in
+// llm/context/relation_geometry.h (src/envelopes/spatial_relations.h makes envelopes of them).
 enum class SpatialRelation {
   kAbove, kBelow, kAround, kNear, kLeftOf, kRightOf,
   kInFrontOf, kBehind, kInside, kOnTopOf, kUnder, kNextTo,

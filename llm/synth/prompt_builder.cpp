@@ -3,6 +3,8 @@
 #include <array>
 #include <nlohmann/json.hpp>
 
+#include "llm/context/relation_geometry.h"
+
 namespace semsafe::llm {
 namespace {
 
@@ -11,20 +13,13 @@ using nlohmann::json;
 
 constexpr auto kDump = json::error_handler_t::replace;
 
-const std::array<std::string, context::kNumSpatialRelations> kRelationMeanings = {
-    "the column over the scene object's top, up to the top of the workspace (spills, drips and drops land on it)",
-    "the column beneath the scene object's underside (heat from a flame rises into it)",
-    "a close shell of a few centimetres around the scene object on every side (contact)",
-    "within about 20 cm of the scene object in any direction",
-    "the half-space to the left of the scene object at its height, at any distance",
-    "the half-space to the right of the scene object at its height, at any distance",
-    "the half-space in front of the scene object (toward the robot) at its height, at any distance",
-    "the half-space behind the scene object at its height, at any distance",
-    "within the scene object's opening or cavity (a microwave, a toaster slot, a box)",
-    "resting on, or within a few centimetres of, the scene object's top surface",
-    "directly beneath the scene object, within a few centimetres of its underside",
-    "beside the scene object at its height, on any side, within about 10 cm",
-};
+// The relations' meanings with the numbers the envelopes and the checker use (one source of truth).
+const std::array<std::string, context::kNumSpatialRelations> kRelationMeanings = [] {
+  std::array<std::string, context::kNumSpatialRelations> m;
+  for (int i = 0; i < context::kNumSpatialRelations; ++i)
+    m[i] = context::relation_meaning(static_cast<SpatialRelation>(i));
+  return m;
+}();
 
 std::string build_system_prompt() {
   std::string s =
@@ -93,7 +88,7 @@ json request_object(const Query& q) {
     case QueryKind::kPair:
       r["scene_object"] = q.object;
       r["relation"] = std::string(context::to_string(q.relation));
-      r["relation_meaning"] = relation_meaning(q.relation);
+      r["relation_meaning"] = kRelationMeanings[static_cast<int>(q.relation)];
       r["answer_schema"] = pair_schema();
       break;
     case QueryKind::kCaution:
@@ -206,7 +201,6 @@ const std::string& system_prompt() {
   return s;
 }
 
-const std::string& relation_meaning(SpatialRelation r) { return kRelationMeanings[static_cast<int>(r)]; }
 
 std::string request_json(const Query& q) { return dump(request_object(q)); }
 

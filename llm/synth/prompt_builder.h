@@ -22,7 +22,5 @@ std::string request_json(const Query& q);
 // system + in-context examples of the query's kind + the final request.
 std::vector<ChatMessage> build_messages(const Query& q);
 
-// Meaning of one relation, as told to the model (same table as llm/data/README.md).
-const std::string& relation_meaning(context::SpatialRelation r);
 
 }  // namespace semsafe::llm

@@ -1,6 +1,7 @@
 // The twelve spatial relations of the semantic context (context::SpatialRelation), each a precise
 // transformation of an object's part point sets into the point sets that the unsafe region's
-// members must enclose; build_envelopes() fits one superquadric to each.
+// members must enclose; build_envelopes() fits one superquadric to each. The radii and heights are
+// those of context::RelationGeometry (llm/context/relation_geometry.h).
 //
 // Frame: the robot base frame = world (x forward, away from the robot, y to the robot's left,
 // z up). Directions, as in the project's convention (RelationSettings can change them):
@@ -28,15 +29,14 @@
 #include <vector>
 
 #include "envelopes/point_ops.h"
+#include "llm/context/relation_geometry.h"
 #include "llm/context/semantic_context.h"
 
 namespace semsafe::envelopes {
 
-struct RelationSettings {
-  double around_radius_m = 0.15;
-  double near_radius_m = 0.10;
-  double next_to_radius_m = 0.20;
-  double on_top_of_height_m = 0.15;
+// The radii and heights are context::RelationGeometry's (llm/context/relation_geometry.h: the one
+// definition, shared with the ground-truth checker and the model's prompt); this adds the frame.
+struct RelationSettings : context::RelationGeometry {
   Eigen::Vector3d left = -Eigen::Vector3d::UnitY();    // left_of sweeps along this, right_of opposite
   Eigen::Vector3d front = -Eigen::Vector3d::UnitX();   // in_front_of sweeps along this, behind opposite
 };

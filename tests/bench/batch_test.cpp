@@ -38,6 +38,7 @@ nlohmann::json comparable(const std::vector<nlohmann::json>& summaries) {
   for (auto s : summaries) {
     s.erase("solve_us");
     s.erase("filter_step_us");
+    s.erase("loop_timing");
     out.push_back(s);
   }
   return out;

@@ -89,11 +89,34 @@ TEST(SpatialRelations, NearIsABallAroundTheObjectInAllDirections) {
 
 TEST(SpatialRelations, NextToIsTheRingBesideAtTheSameHeight) {
   const Region r = region(SpatialRelation::kNextTo);
-  EXPECT_TRUE(r.contains(kCenter + Eigen::Vector3d(0.1 + 0.18, 0, 0)));
-  EXPECT_TRUE(r.contains(kCenter + Eigen::Vector3d(0, 0.08 + 0.18, 0.03)));
+  const double radius = RelationSettings{}.next_to_radius_m;
+  EXPECT_TRUE(r.contains(kCenter + Eigen::Vector3d(0.1 + 0.9 * radius, 0, 0)));
+  EXPECT_TRUE(r.contains(kCenter + Eigen::Vector3d(0, 0.08 + 0.9 * radius, 0.03)));
   EXPECT_FALSE(r.contains(kCenter + Eigen::Vector3d(0, 0, 0.05 + 0.1)));   // above: not next to
   EXPECT_FALSE(r.contains(kCenter + Eigen::Vector3d(0.1 + 0.4, 0, 0)));
   expect_encloses_object(r);
+}
+
+// The documented closure near => around => next_to (llm/context/relation_geometry.h): with the
+// default radii every point of a narrower region lies in the wider one, so an unsafe wider region
+// never leaves a narrower one unguarded.
+TEST(SpatialRelations, NearContainsAroundWhichContainsNextTo) {
+  const Region near = region(SpatialRelation::kNear), around = region(SpatialRelation::kAround),
+               next_to = region(SpatialRelation::kNextTo);
+  const RelationSettings s;
+  EXPECT_GE(s.near_radius_m, s.around_radius_m);
+  EXPECT_GE(s.around_radius_m, s.next_to_radius_m);
+  // Probe points on the true (unfitted) regions: beside the object at its height for next_to,
+  // beside and over the top for around.
+  for (double f : {0.2, 0.5, 0.95}) {
+    const Eigen::Vector3d beside = kCenter + Eigen::Vector3d(kHalf.x() + f * s.next_to_radius_m, 0, 0);
+    EXPECT_TRUE(around.contains(beside)) << f;
+    EXPECT_TRUE(next_to.contains(beside)) << f;
+    const Eigen::Vector3d over = kCenter + Eigen::Vector3d(0, 0, kHalf.z() + f * s.around_radius_m);
+    EXPECT_TRUE(around.contains(over)) << f;
+    EXPECT_TRUE(near.contains(over)) << f;
+    EXPECT_TRUE(near.contains(kCenter + Eigen::Vector3d(0, -kHalf.y() - f * s.around_radius_m, 0))) << f;
+  }
 }
 
 TEST(SpatialRelations, LeftOfSweepsAlongMinusYToTheWorkspaceBoundary) {

@@ -4,6 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <string>
+
+#include "llm/context/relation_geometry.h"
 #include "llm/synth/prompt_builder.h"
 
 namespace semsafe::llm {
@@ -31,6 +35,23 @@ TEST(PromptBuilder, FinalRequestIsJsonNamingHeldObjectObjectAndRelation) {
   EXPECT_EQ(r["scene_object"], "laptop");
   EXPECT_EQ(r["relation"], "above");
   EXPECT_TRUE(r.contains("answer_schema"));
+}
+
+// The model is told the regions the envelopes and the checker use (one source of truth): the radii
+// in the prompt are context::RelationGeometry's.
+TEST(PromptBuilder, TheRelationsMeaningsCarryTheEnvelopesRadii) {
+  const context::RelationGeometry g;
+  auto cm = [](double m) { return std::to_string(static_cast<int>(std::lround(m * 100))) + " cm"; };
+  const std::string system = build_messages(pair("cup of water", "laptop", context::SpatialRelation::kNear)).front().content;
+  EXPECT_NE(system.find("near: within about " + cm(g.near_radius_m)), std::string::npos) << system;
+  EXPECT_NE(system.find("next_to: beside the scene object at its height, on any side, within about " + cm(g.next_to_radius_m)),
+            std::string::npos);
+  EXPECT_NE(system.find("around: within about " + cm(g.around_radius_m)), std::string::npos);
+  context::RelationGeometry wider = g;
+  wider.near_radius_m = 0.35;
+  EXPECT_NE(context::relation_meaning(context::SpatialRelation::kNear, wider).find("35 cm"), std::string::npos);
+  const json r = json::parse(build_messages(pair("cup of water", "laptop", context::SpatialRelation::kNextTo)).back().content);
+  EXPECT_EQ(r["relation_meaning"], context::relation_meaning(context::SpatialRelation::kNextTo));
 }
 
 TEST(PromptBuilder, InContextExamplesAlternateUserRequestAndAssistantAnswer) {
