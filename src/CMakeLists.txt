@@ -34,3 +34,6 @@ foreach(area robot/realtime robot/franka envelopes perception)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Commands over a socket (ZeroMQ), for `semsafe run --operator stream`.
+add_subdirectory(stream)
