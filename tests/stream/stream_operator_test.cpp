@@ -46,11 +46,11 @@ class Client {
   zmq::socket_t socket_;
 };
 
-struct Fixture : ::testing::Test {
+struct StreamOperatorTest : ::testing::Test {
   test::TempDir dir;
   double now_s = 100.0;   // the receiver's clock for the age check
   StreamSettings settings;
-  Fixture() {
+  StreamOperatorTest() {
     settings.endpoint = "ipc://" + dir.file("s.sock");
     settings.timeout_s = 0.05;
     settings.first_timeout_s = 0.05;
@@ -71,7 +71,7 @@ struct Fixture : ::testing::Test {
   }
 };
 
-TEST_F(Fixture, AnswersAnAcceptedCommandAfterItsStepWithWhatWasSent) {
+TEST_F(StreamOperatorTest, AnswersAnAcceptedCommandAfterItsStepWithWhatWasSent) {
   auto op = make();
   op->set_group_names({"h_sem_laptop_above", "h_env_table", "h_self_a", "h_lim_q1"}, {});
   Client c(op->endpoint());
@@ -98,7 +98,7 @@ TEST_F(Fixture, AnswersAnAcceptedCommandAfterItsStepWithWhatWasSent) {
   EXPECT_EQ(op->stats().accepted, 1);
 }
 
-TEST_F(Fixture, ARefusedMessageIsAnsweredAtOnceAndTheStepWaitsForAValidOne) {
+TEST_F(StreamOperatorTest, ARefusedMessageIsAnsweredAtOnceAndTheStepWaitsForAValidOne) {
   auto op = make();
   Client c(op->endpoint(), zmq::socket_type::dealer);
   c.send(R"({"v":1,"seq":1,"t_send_s":100,"dq":[9,0,0,0,0,0,0]})");
@@ -115,7 +115,7 @@ TEST_F(Fixture, ARefusedMessageIsAnsweredAtOnceAndTheStepWaitsForAValidOne) {
   EXPECT_EQ(op->stats().accepted, 1);
 }
 
-TEST_F(Fixture, OnlyRefusedMessagesWithinTheTimeoutMakeAStop) {
+TEST_F(StreamOperatorTest, OnlyRefusedMessagesWithinTheTimeoutMakeAStop) {
   auto op = make();
   Client c(op->endpoint());
   c.send("not json");
@@ -126,7 +126,7 @@ TEST_F(Fixture, OnlyRefusedMessagesWithinTheTimeoutMakeAStop) {
   EXPECT_EQ(op->stats().timeouts, 1);
 }
 
-TEST_F(Fixture, SilenceStopsAfterTheTimeoutThenLaterStepsDoNotWait) {
+TEST_F(StreamOperatorTest, SilenceStopsAfterTheTimeoutThenLaterStepsDoNotWait) {
   settings.timeout_s = 0.3;
   settings.first_timeout_s = 0.3;
   settings.idle_wait_s = 0;
@@ -145,7 +145,7 @@ TEST_F(Fixture, SilenceStopsAfterTheTimeoutThenLaterStepsDoNotWait) {
   EXPECT_EQ(op->stats().steps_without_command, 21);
 }
 
-TEST_F(Fixture, ACommandAfterSilenceResumesTheStream) {
+TEST_F(StreamOperatorTest, ACommandAfterSilenceResumesTheStream) {
   auto op = make();
   EXPECT_EQ(op->command(at_step(0), 1.0 / 45).kind, loop::Command::Kind::kStop);
   Client c(op->endpoint());
@@ -158,7 +158,7 @@ TEST_F(Fixture, ACommandAfterSilenceResumesTheStream) {
   EXPECT_EQ(op->stats().timeouts, 2);
 }
 
-TEST_F(Fixture, TheFirstCommandMayTakeLongerThanTheOthers) {
+TEST_F(StreamOperatorTest, TheFirstCommandMayTakeLongerThanTheOthers) {
   settings.first_timeout_s = 0.4;
   settings.timeout_s = 0.05;
   auto op = make();
@@ -167,7 +167,7 @@ TEST_F(Fixture, TheFirstCommandMayTakeLongerThanTheOthers) {
   EXPECT_GE(seconds_since(t0), 0.39);
 }
 
-TEST_F(Fixture, AStaleCommandStopsItsStepAtOnce) {
+TEST_F(StreamOperatorTest, AStaleCommandStopsItsStepAtOnce) {
   auto op = make();
   Client c(op->endpoint());
   now_s = 100.5;
@@ -183,7 +183,7 @@ TEST_F(Fixture, AStaleCommandStopsItsStepAtOnce) {
   EXPECT_EQ(op->stats().timeouts, 0);
 }
 
-TEST_F(Fixture, RepeatedOrOlderSequenceNumbersAreRefused) {
+TEST_F(StreamOperatorTest, RepeatedOrOlderSequenceNumbersAreRefused) {
   auto op = make();
   Client c(op->endpoint());
   c.send(twist(5, 100.0));
@@ -198,7 +198,7 @@ TEST_F(Fixture, RepeatedOrOlderSequenceNumbersAreRefused) {
   EXPECT_EQ(op->stats().rejected, 2);
 }
 
-TEST_F(Fixture, TheClientsOwnStopIsACommandWithItsReason) {
+TEST_F(StreamOperatorTest, TheClientsOwnStopIsACommandWithItsReason) {
   auto op = make();
   Client c(op->endpoint());
   c.send(R"({"v":1,"seq":1,"t_send_s":100,"stop":"done"})");
@@ -208,7 +208,7 @@ TEST_F(Fixture, TheClientsOwnStopIsACommandWithItsReason) {
   EXPECT_EQ(op->stats().client_stops, 1);
 }
 
-TEST_F(Fixture, ACommandWhoseStepNeverEndedIsStillAnswered) {
+TEST_F(StreamOperatorTest, ACommandWhoseStepNeverEndedIsStillAnswered) {
   auto op = make();
   Client c(op->endpoint());
   c.send(twist(1, 100.0));
@@ -220,7 +220,7 @@ TEST_F(Fixture, ACommandWhoseStepNeverEndedIsStillAnswered) {
   EXPECT_NE(r["reason"].get<std::string>().find("episode ended"), std::string::npos);
 }
 
-TEST_F(Fixture, ABusyEndpointIsAOneLineErrorNamingIt) {
+TEST_F(StreamOperatorTest, ABusyEndpointIsAOneLineErrorNamingIt) {
   auto op = make();
   try {
     StreamOperator second(settings);
@@ -230,7 +230,7 @@ TEST_F(Fixture, ABusyEndpointIsAOneLineErrorNamingIt) {
   }
 }
 
-TEST_F(Fixture, ALeftoverIpcFileOfADeadProcessIsReplaced) {
+TEST_F(StreamOperatorTest, ALeftoverIpcFileOfADeadProcessIsReplaced) {
   std::FILE* f = std::fopen(dir.file("s.sock").c_str(), "w");
   ASSERT_NE(f, nullptr);
   std::fclose(f);
@@ -240,7 +240,7 @@ TEST_F(Fixture, ALeftoverIpcFileOfADeadProcessIsReplaced) {
   EXPECT_EQ(op->command(at_step(0), 1.0 / 45).kind, loop::Command::Kind::kTwist);
 }
 
-TEST_F(Fixture, ATcpWildcardPortIsResolved) {
+TEST_F(StreamOperatorTest, ATcpWildcardPortIsResolved) {
   settings.endpoint = "tcp://127.0.0.1:*";
   auto op = make();
   EXPECT_EQ(op->endpoint().rfind("tcp://127.0.0.1:", 0), 0u);
