@@ -17,6 +17,7 @@
 #include "core/key_check.h"
 #include "loop/control_loop.h"
 #include "robot/backend_config.h"
+#include "stream/stream_operator.h"
 
 namespace semsafe::runner {
 namespace {
@@ -140,7 +141,7 @@ nlohmann::json read_config_json(const std::string& path) {
 void apply_config_file(const std::string& path, EpisodeConfig& c) {
   const nlohmann::json j = read_config_json(path);
   if (!j.is_object()) throw robot::ConfigError(path + ": must be a JSON object");
-  check_keys(j, {"robot", "filter", "teleop", "episode", "pipeline"}, path);
+  check_keys(j, {"robot", "filter", "teleop", "episode", "pipeline", "stream"}, path);
   apply_config_json(j, path, c);
 }
 
@@ -167,16 +168,20 @@ void apply_config_json(const nlohmann::json& j, const std::string& path, Episode
   }
   if (j.contains("episode")) apply_episode_section(j["episode"], path + ": episode", c);
   if (j.contains("pipeline")) c.pipeline = parse_pipeline_settings(j["pipeline"], path + ": pipeline");
+  if (j.contains("stream")) c.stream = stream::parse_stream_settings(j["stream"], path + ": stream", c.stream);
 }
 
 nlohmann::json to_json(const EpisodeConfig& c) {
-  return {{"scene", c.scene}, {"seed", c.seed}, {"held", c.held}, {"filter", to_string(c.filter)},
+  nlohmann::json j = {{"scene", c.scene}, {"seed", c.seed}, {"held", c.held}, {"filter", to_string(c.filter)},
           {"monitor", c.monitor}, {"steps", c.steps}, {"operator", c.operator_kind}, {"context_path", c.context_path},
           {"robot", {{"backend", c.robot.backend}, {"control_rate_hz", c.robot.control_rate_hz},
                      {"physics_rate_hz", c.robot.physics_rate_hz}, {"initial_pose", c.robot.initial_pose}}},
           {"filter_settings", filter::to_json(c.filter_settings)}, {"pipeline", to_json(c.pipeline)},
           {"teleop", {{"max_speed_m_s", c.teleop.max_speed_m_s}, {"lowpass_tau_s", c.teleop.lowpass_tau_s},
                       {"noise_m_s", c.teleop.noise_m_s}, {"rotation_rate_rad_s", c.teleop.rotation_rate_rad_s}}}};
+  // Only for the stream operator, so that every other run's configuration reads as before.
+  if (c.operator_kind == "stream") j["stream"] = stream::to_json(c.stream);
+  return j;
 }
 
 CaseSource case_source(const EpisodeConfig& config, const std::string& out_dir) {
@@ -227,6 +232,17 @@ EpisodeSummary write_summary(const EpisodeConfig& config, const EpisodeWorld& wo
       tracking_fault_json(control, world.acting(config.filter), stats.tracking_fault_t_s, warnings);
   if (stats.operator_stops > 0)
     warnings.push_back("the operator asked to stop on " + std::to_string(stats.operator_stops) + " steps");
+  nlohmann::json stream_json = nullptr;
+  if (const auto* streamed = dynamic_cast<const stream::StreamOperator*>(&op)) {
+    const stream::StreamStats& st = streamed->stats();
+    stream_json = stream::to_json(st);
+    stream_json["endpoint"] = streamed->endpoint();
+    if (st.timeouts > 0 || st.stale > 0 || st.rejected > 0)
+      warnings.push_back("stream: " + std::to_string(st.timeouts) + " timeouts, " + std::to_string(st.stale) +
+                         " stale and " + std::to_string(st.rejected) + " refused messages; " +
+                         std::to_string(st.steps_without_command) + " steps stopped for want of a command (last: " +
+                         st.last_stop_reason + ")");
+  }
   EpisodeSummary s;
   s.relaxed_steps = stats.relaxed;
   s.safe_stops = stats.safe_stops;
@@ -273,6 +289,7 @@ EpisodeSummary write_summary(const EpisodeConfig& config, const EpisodeWorld& wo
             {"context_defaults", inputs.context_defaults}, {"warnings", warnings},
             // the context's conservative fallback decisions, by cause (llm/context/semantic_context.h)
             {"context_fallbacks", context::fallback_summary(inputs.context)}};
+  if (!stream_json.is_null()) s.json["stream"] = stream_json;   // the stream operator's counts
   core::write_file_atomic(out_dir + "/summary.csv", summary_csv(s.json));
   core::write_file_atomic(out_dir + "/context.json", context::to_json(inputs.context).dump(2) + "\n");
   core::write_file_atomic(out_dir + "/config.json", runner::to_json(config).dump(2) + "\n");
@@ -284,8 +301,13 @@ EpisodeSummary write_summary(const EpisodeConfig& config, const EpisodeWorld& wo
 
 EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir, const CaseInputs* shared) {
   const std::unique_ptr<EpisodeWorld> world = build_episode_world(config, out_dir, shared);
-  const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s};
+  const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s, config.stream};
   const std::unique_ptr<loop::Operator> op = make_operator(operator_spec, world->scene, world->tcp_start, config.seed);
+  if (auto* streamed = dynamic_cast<stream::StreamOperator*>(op.get())) {   // its replies name h by kind
+    const filter::SafetyFilter* acting = world->acting(config.filter);
+    streamed->set_group_names(world->semantic->group_names(),
+                              acting ? acting->group_names() : std::vector<std::string>{});
+  }
   std::vector<std::string> warnings = world->warnings;
 
   core::make_directories(out_dir);

@@ -14,6 +14,7 @@
 #include "filter/diff_ik.h"
 #include "filter/filter_settings.h"
 #include "robot/backend_config.h"
+#include "stream/stream_settings.h"
 
 namespace semsafe::runner {
 
@@ -39,6 +40,7 @@ struct EpisodeConfig {
   filter::FilterSettings filter_settings;
   filter::DiffIkSettings ik;
   TeleopSettings teleop;
+  stream::StreamSettings stream;       // operator "stream": where it listens, how long it waits
   double surface_spacing_m = 0.01;     // ground-truth point density for the envelopes
   bool log_steps = true;               // steps.jsonl (large); batch runs switch it off
   bool log_angular_speed = false;      // angular_speed.json: the TCP's |omega| per step (Fig. 5)
@@ -49,7 +51,7 @@ struct EpisodeConfig {
 nlohmann::json read_config_json(const std::string& path);
 
 // Reads a run configuration: {"robot": {...}, "filter": {...}, "teleop": {...}, "episode":
-// {"steps": N, "operator": .., "log_steps": ..}, "pipeline": {...}}; missing keys keep the
+// {"steps": N, "operator": .., "log_steps": ..}, "pipeline": {...}, "stream": {...}}; missing keys keep the
 // defaults. Throws robot::ConfigError("PATH: ...").
 void apply_config_file(const std::string& path, EpisodeConfig& config);
 // The same for sections already parsed (other keys of j are ignored); where names the source.

@@ -1,6 +1,7 @@
 // Builds an episode's command source by name: "teleop" (scripted waypoints across the unsafe
 // regions), "adversarial" (random dashes for invariance tests), "task:<name>" (scripted task
-// policies, task_policies.h).
+// policies, task_policies.h), "stream" (commands from another process over ZeroMQ,
+// src/stream/stream_operator.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,6 +12,7 @@
 
 #include "bench/runner/teleoperator.h"
 #include "sim/scene.h"
+#include "stream/stream_settings.h"
 
 namespace semsafe::runner {
 
@@ -18,6 +20,7 @@ struct OperatorSpec {
   std::string kind = "teleop";
   TeleopSettings teleop;
   double adversarial_speed_m_s = 0.4;
+  stream::StreamSettings stream;
 };
 
 // The operator for a scene, from the TCP's start position; throws robot::ConfigError naming the

@@ -5,13 +5,14 @@
 #include "bench/runner/episode.h"
 #include "bench/runner/episode_video.h"
 #include "cli/commands.h"
+#include "stream/stream_settings.h"
 
 namespace semsafe::cli {
 
 void register_run_commands(CLI::App& app) {
   struct Options {
     runner::EpisodeConfig episode;
-    std::string filter = "semantic", filter_mode = "enforce", op, config, backend, out, video;
+    std::string filter = "semantic", filter_mode = "enforce", op, config, backend, out, video, stream_endpoint;
     int steps = 0, video_every = 1;
     bool overwrite = false;
   };
@@ -23,7 +24,11 @@ void register_run_commands(CLI::App& app) {
   cmd->add_option("--filter-mode", opt->filter_mode,
                   "enforce | monitor (run unfiltered, log what the filter would have done)")->capture_default_str();
   cmd->add_option("--operator", opt->op,
-                  "Command source: teleop (scripted teleoperator, default) | adversarial (random dashes at objects)");
+                  "Command source: teleop (scripted teleoperator, default) | adversarial (random dashes at objects) | "
+                  "stream (commands from another process over ZeroMQ, src/stream/PROTOCOL.md)");
+  cmd->add_option("--stream-endpoint", opt->stream_endpoint,
+                  "--operator stream: ZeroMQ endpoint to bind (ipc://PATH or tcp://127.0.0.1:PORT; default "
+                  "ipc:///tmp/semsafe-<pid>.sock, or the configuration's stream.endpoint)");
   cmd->add_option("--seed", opt->episode.seed, "Scene layout and operator seed")->capture_default_str();
   cmd->add_option("--steps", opt->steps, "Control steps (default 1350 = 30 s at 45 Hz, or the config's)")
       ->check(CLI::Range(1, 100000000));
@@ -47,6 +52,10 @@ void register_run_commands(CLI::App& app) {
         throw std::runtime_error("--filter-mode: unknown mode '" + opt->filter_mode + "' (enforce, monitor)");
       e.monitor = opt->filter_mode == "monitor";
       if (!opt->op.empty()) e.operator_kind = opt->op;
+      if (!opt->stream_endpoint.empty()) {
+        if (e.operator_kind != "stream") throw std::runtime_error("--stream-endpoint needs --operator stream");
+        e.stream = stream::parse_stream_settings({{"endpoint", opt->stream_endpoint}}, "--stream-endpoint", e.stream);
+      }
       runner::VideoOptions video;
       video.every = opt->video_every;
       check_held_label(e.held);

@@ -13,14 +13,6 @@ namespace {
 using loop::Vector7d;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-const char* kind_name(loop::Command::Kind k) {   // as loop::to_string(Command::Kind)
-  switch (k) {
-    case loop::Command::Kind::kTwist: return "twist";
-    case loop::Command::Kind::kJointVelocity: return "joint_velocity";
-    case loop::Command::Kind::kStop: return "stop";
-  }
-  return "?";
-}
 
 ParseResult reject(Rejection r, std::string reason, std::optional<std::uint64_t> seq = std::nullopt) {
   ParseResult p;
@@ -122,16 +114,6 @@ const char* to_string(Rejection r) {
   return "?";
 }
 
-const char* status_name(loop::StepStatus s) {
-  switch (s) {
-    case loop::StepStatus::kUnfiltered: return "unfiltered";
-    case loop::StepStatus::kCertified: return "certified";
-    case loop::StepStatus::kRelaxed: return "relaxed";
-    case loop::StepStatus::kSafeStop: return "safe_stop";
-    case loop::StepStatus::kTrackingFault: return "tracking_fault";
-  }
-  return "?";
-}
 
 ParseResult parse_request(std::string_view text) {
   if (text.size() > kMaxMessageBytes)
@@ -193,8 +175,8 @@ nlohmann::json accepted_reply(std::uint64_t seq, const loop::StepRecord& record,
                       {"t_s", record.obs.t_s},
                       {"accepted", true},
                       {"age_s", age_s},
-                      {"command", kind_name(record.command_kind)},
-                      {"status", status_name(record.status)},
+                      {"command", loop::to_string(record.command_kind)},
+                      {"status", loop::to_string(record.status)},
                       {"u_cmd", to_array(record.u_cmd)},
                       {"u_sent", to_array(record.u_sent)},
                       {"h_min", {{"sem", json_h(h.sem)}, {"env", json_h(h.env)}, {"self", json_h(h.self)}, {"lim", json_h(h.lim)}}}};

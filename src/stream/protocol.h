@@ -77,8 +77,4 @@ nlohmann::json accepted_reply(std::uint64_t seq, const loop::StepRecord& record,
 // The reply to a refused message (seq null when unreadable) at step `step`.
 nlohmann::json rejected_reply(std::optional<std::uint64_t> seq, int step, Rejection r, const std::string& reason);
 
-// Same names as loop::to_string(StepStatus); kept here so that the protocol's words are fixed in
-// one place with the version they belong to.
-const char* status_name(loop::StepStatus s);
-
 }  // namespace semsafe::stream
