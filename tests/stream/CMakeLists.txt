@@ -22,6 +22,13 @@ if(SEMSAFE_STREAM_PYTHON)
   add_test(NAME stream.python_client
            COMMAND ${SEMSAFE_STREAM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_client.py)
   set_tests_properties(stream.python_client PROPERTIES TIMEOUT 60)
+  # A simulated episode driven from another process, which is then killed (about 10 s).
+  if(TARGET semsafe)
+    add_test(NAME stream.episode_from_another_process
+             COMMAND ${SEMSAFE_STREAM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_episode.py)
+    set_tests_properties(stream.episode_from_another_process PROPERTIES TIMEOUT 180
+      ENVIRONMENT "SEMSAFE_BIN=$<TARGET_FILE:semsafe>;SEMSAFE_DATA_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
 else()
   message(WARNING "tests/stream: no python3 with zmq and pytest (apt-get install python3-zmq python3-pytest): "
                   "the stream client's Python tests are not registered")

@@ -90,3 +90,21 @@ def test_no_reply_raises_a_timeout_and_the_client_can_send_again(endpoint):
             assert c.send_twist([0, 0, 0])["echo"]["seq"] == 2
     finally:
         server.close()
+
+
+def test_waiting_for_an_episode_that_never_listens_times_out(endpoint):
+    with pytest.raises(StreamTimeout, match="no episode listening"):
+        StreamClient(endpoint, connect_timeout_s=0.1)
+
+
+def test_waiting_for_the_episode_returns_once_it_listens(endpoint):
+    late = threading.Timer(0.2, lambda: holder.append(EchoServer(endpoint)))
+    holder = []
+    late.start()
+    try:
+        with StreamClient(endpoint, timeout_s=2, connect_timeout_s=5) as c:
+            assert c.send_twist([0, 0, 0])["echo"]["seq"] == 1
+    finally:
+        late.join()
+        for s in holder:
+            s.close()

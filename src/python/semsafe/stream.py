@@ -16,6 +16,7 @@ import math
 import time
 
 import zmq
+from zmq.utils.monitor import recv_monitor_message
 
 PROTOCOL_VERSION = 1
 
@@ -27,20 +28,33 @@ class StreamTimeout(TimeoutError):
 class StreamClient:
     """One REQ socket: each command waits for its reply before the next is sent."""
 
-    def __init__(self, endpoint, timeout_s=5.0, first_seq=1):
+    def __init__(self, endpoint, timeout_s=5.0, first_seq=1, connect_timeout_s=None):
+        """connect_timeout_s: wait up to that long for the episode to listen (None: do not wait).
+        Without it, a command sent before the episode binds waits in the socket and arrives old:
+        the episode refuses it as stale."""
         self.endpoint = endpoint
         self.timeout_s = float(timeout_s)
         self.seq = int(first_seq) - 1
         self._context = zmq.Context.instance()
         self._socket = None
-        self._connect()
+        self._connect(connect_timeout_s)
 
-    def _connect(self):
+    def _connect(self, wait_s=None):
         if self._socket is not None:
             self._socket.close(linger=0)
         self._socket = self._context.socket(zmq.REQ)
         self._socket.setsockopt(zmq.LINGER, 0)
+        monitor = self._socket.get_monitor_socket(zmq.EVENT_CONNECTED) if wait_s is not None else None
         self._socket.connect(self.endpoint)
+        if monitor is None:
+            return
+        try:
+            if not monitor.poll(int(math.ceil(float(wait_s) * 1000))):
+                raise StreamTimeout("no episode listening at %s within %.3g s" % (self.endpoint, float(wait_s)))
+            recv_monitor_message(monitor)
+        finally:
+            self._socket.disable_monitor()
+            monitor.close(linger=0)
 
     def send_twist(self, linear_m_s, angular_rad_s=(0.0, 0.0, 0.0)):
         """TCP twist in the world frame: linear (m/s) and angular (rad/s), 3 numbers each."""
