@@ -99,3 +99,34 @@ def test_a_streamed_episode_answers_with_certified_commands_and_stops_safely_whe
     assert any(w.startswith("stream: 1 timeouts") for w in summary["warnings"]), summary["warnings"]
     assert summary["violations"]["any"] == 0
     assert "no valid command within" in episode["stderr"], "the log says why it stopped"
+
+
+def run_semsafe(*args):
+    return subprocess.run([os.environ["SEMSAFE_BIN"], "run", *args], capture_output=True, text=True, timeout=120)
+
+
+def test_bad_stream_settings_are_one_line_errors_before_anything_moves(tmp_path):
+    r = run_semsafe("--operator", "stream", "--stream-endpoint", "udp://x", "--steps", "5", "--out", str(tmp_path / "a"))
+    assert r.returncode != 0
+    assert "--stream-endpoint: endpoint: 'udp://x' is neither ipc://PATH nor tcp://HOST:PORT" in r.stderr, r.stderr
+    r = run_semsafe("--stream-endpoint", "ipc:///tmp/x.sock", "--steps", "5", "--out", str(tmp_path / "b"))
+    assert r.returncode != 0 and "--stream-endpoint needs --operator stream" in r.stderr, r.stderr
+    config = tmp_path / "run.json"
+    config.write_text('{"episode": {"operator": "stream"}, "stream": {"timeout_s": -1}}')
+    r = run_semsafe("--config", str(config), "--steps", "5", "--out", str(tmp_path / "c"))
+    assert r.returncode != 0
+    assert str(config) + ": stream: timeout_s: must be a finite positive number of seconds" in r.stderr, r.stderr
+
+
+def test_an_endpoint_another_episode_listens_on_is_refused(tmp_path):
+    import zmq
+    endpoint = "ipc://" + str(tmp_path / "busy.sock")
+    other = zmq.Context.instance().socket(zmq.REP)
+    other.bind(endpoint)
+    try:
+        r = run_semsafe("--operator", "stream", "--stream-endpoint", endpoint, "--steps", "5", "--out", str(tmp_path / "o"))
+    finally:
+        other.close(linger=0)
+    assert r.returncode != 0
+    assert "another process is listening there" in r.stderr, r.stderr
+    assert not (tmp_path / "o" / "summary.json").exists()
