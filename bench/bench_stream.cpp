@@ -1,10 +1,13 @@
 // Round trip of the stream operator (issue 15 item 5): a REQ client sends a twist at a fixed pace
-// (45 Hz, the control rate, and 1 kHz), a server thread runs what a control step does with it
-// (StreamOperator::command -> differential IK -> the semantic safety filter in laptop_books with a
-// cup of water -> StreamOperator::outcome) and the client times until the reply with the certified
-// command is read. The arm is integrated kinematically (q += u dt) instead of simulated, so the
-// figure is the stream's and the filter's, not MuJoCo's. Counters: rtt_p50_us, rtt_p99_us,
-// rtt_max_us; the time column is the mean round trip (manual time).
+// (45 Hz, the control rate, and 1 kHz) and times until the reply with the certified command is
+// read. Two servers in a thread:
+// - BM_StreamEpisode: the episode `semsafe run --operator stream` runs (the episode world of
+//   laptop_books with a cup of water, the semantic filter, the MuJoCo backend) driven by
+//   loop::ControlLoop; the reply leaves before the backend's tick, so physics is in the figure only
+//   when a command arrives while the previous step is still simulating (1 kHz: every time).
+// - BM_StreamFilter: the control step alone (StreamOperator -> diff IK -> the filter -> reply),
+//   the arm integrated kinematically: the stream's and the filter's share.
+// Counters: rtt_p50_us, rtt_p99_us, rtt_max_us; the time column is the mean round trip.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -18,6 +21,7 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "bench/runner/episode_world.h"
 #include "envelopes/bounding_fitter.h"
 #include "envelopes/build_envelopes.h"
 #include "filter/diff_ik.h"
@@ -26,6 +30,7 @@
 #include "sim/held_object.h"
 #include "sim/scene.h"
 #include "stream/stream_operator.h"
+#include "support/test_data.h"
 
 namespace {
 
@@ -86,22 +91,21 @@ void serve(stream::StreamOperator& op, filter::SafetyFilter& filter, double dt_s
   }
 }
 
-void BM_StreamRoundTrip(benchmark::State& state) {
-  const double rate_hz = static_cast<double>(state.range(0));
-  filter::FilterSettings settings;
-  auto filter = laptop_books_filter(settings);
+stream::StreamSettings bench_stream_settings() {
   stream::StreamSettings ss;
   ss.endpoint = "ipc:///tmp/semsafe-bench-stream-" + std::to_string(::getpid()) + ".sock";
   ss.timeout_s = 2.0;
-  stream::StreamOperator op(ss);
-  op.set_group_names({}, filter->group_names());
-  std::thread server([&] { serve(op, *filter, settings.dt_s); });
+  return ss;
+}
 
+// The client: paced twists, each timed to its reply; then a stop that ends the server.
+void drive(benchmark::State& state, const std::string& endpoint, const stream::StreamStats& stats) {
+  const double rate_hz = static_cast<double>(state.range(0));
   zmq::context_t context{1};
   zmq::socket_t req{context, zmq::socket_type::req};
   req.set(zmq::sockopt::linger, 0);
   req.set(zmq::sockopt::rcvtimeo, 5000);
-  req.connect(op.endpoint());
+  req.connect(endpoint);
   std::vector<double> rtt_us;
   std::uint64_t seq = 0;
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
@@ -133,19 +137,45 @@ void BM_StreamRoundTrip(benchmark::State& state) {
   const int n = std::snprintf(text, sizeof text, R"({"v":1,"seq":%llu,"t_send_s":%.9f,"stop":"bench done"})",
                               static_cast<unsigned long long>(++seq), stream::StreamOperator::monotonic_s());
   req.send(zmq::buffer(text, static_cast<std::size_t>(n)), zmq::send_flags::none);
-  server.join();
   if (rtt_us.empty()) return;
   std::sort(rtt_us.begin(), rtt_us.end());
   auto at = [&](double p) { return rtt_us[std::min(rtt_us.size() - 1, static_cast<std::size_t>(p * static_cast<double>(rtt_us.size())))]; };
   state.counters["rtt_p50_us"] = at(0.5);
   state.counters["rtt_p99_us"] = at(0.99);
   state.counters["rtt_max_us"] = rtt_us.back();
-  state.counters["stale"] = op.stats().stale;
-  state.counters["rejected"] = op.stats().rejected;
+  state.counters["stale"] = stats.stale;
+  state.counters["rejected"] = stats.rejected;
 }
+
+void BM_StreamFilter(benchmark::State& state) {
+  filter::FilterSettings settings;
+  auto filter = laptop_books_filter(settings);
+  stream::StreamOperator op(bench_stream_settings());
+  op.set_group_names({}, filter->group_names());
+  std::thread server([&] { serve(op, *filter, settings.dt_s); });
+  drive(state, op.endpoint(), op.stats());
+  server.join();
+}
+
+void BM_StreamEpisode(benchmark::State& state) {
+  test::TempDir dir;
+  runner::EpisodeConfig config;   // laptop_books, a cup of water, the semantic filter, MuJoCo
+  const auto world = runner::build_episode_world(config, dir.path());
+  stream::StreamOperator op(bench_stream_settings());
+  op.set_group_names(world->semantic->group_names(), world->semantic->group_names());
+  loop::ControlLoop control(world->loop_parts(config), runner::loop_settings(config));
+  std::thread server([&] {
+    while (op.stats().client_stops == 0) control.step(op);
+  });
+  drive(state, op.endpoint(), op.stats());
+  server.join();
+}
+
 // 10 s at the control rate, 5 s at 1 kHz.
-BENCHMARK(BM_StreamRoundTrip)->Arg(45)->Iterations(450)->UseManualTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StreamRoundTrip)->Arg(1000)->Iterations(5000)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamEpisode)->Arg(45)->Iterations(450)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamEpisode)->Arg(1000)->Iterations(5000)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamFilter)->Arg(45)->Iterations(450)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamFilter)->Arg(1000)->Iterations(5000)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
