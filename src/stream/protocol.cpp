@@ -177,6 +177,7 @@ nlohmann::json accepted_reply(std::uint64_t seq, const loop::StepRecord& record,
                       {"age_s", age_s},
                       {"command", loop::to_string(record.command_kind)},
                       {"status", loop::to_string(record.status)},
+                      {"enforced", record.enforced},
                       {"u_cmd", to_array(record.u_cmd)},
                       {"u_sent", to_array(record.u_sent)},
                       {"h_min", {{"sem", json_h(h.sem)}, {"env", json_h(h.env)}, {"self", json_h(h.self)}, {"lim", json_h(h.lim)}}}};

@@ -5,10 +5,12 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <stdexcept>
 #include <zmq.hpp>
 
 #include "core/key_check.h"
@@ -138,17 +140,22 @@ loop::Command StreamOperator::command(const loop::Observation& obs, double /*dt_
   zmq::socket_t& sock = socket_->socket;
   for (;;) {
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    zmq::pollitem_t item{sock.handle(), 0, ZMQ_POLLIN, 0};
-    zmq::poll(&item, 1, std::max(left, std::chrono::milliseconds(0)));
-    if (!(item.revents & ZMQ_POLLIN)) break;
     zmq::message_t msg;
-    if (!sock.recv(msg, zmq::recv_flags::dontwait)) continue;
     bool multipart = false;
-    while (msg.more()) {   // drain: REP answers the whole request once
-      multipart = true;
-      zmq::message_t rest;
-      if (!sock.recv(rest, zmq::recv_flags::dontwait)) break;
-      msg.move(rest);
+    try {
+      zmq::pollitem_t item{sock.handle(), 0, ZMQ_POLLIN, 0};
+      zmq::poll(&item, 1, std::max(left, std::chrono::milliseconds(0)));
+      if (!(item.revents & ZMQ_POLLIN)) break;
+      if (!sock.recv(msg, zmq::recv_flags::dontwait)) continue;
+      while (msg.more()) {   // drain: REP answers the whole request once
+        multipart = true;
+        zmq::message_t rest;
+        if (!sock.recv(rest, zmq::recv_flags::dontwait)) break;
+        msg.move(rest);
+      }
+    } catch (const zmq::error_t& e) {
+      if (e.num() == EINTR) continue;   // a signal: wait on until the deadline
+      throw std::runtime_error("stream " + endpoint_ + ": step " + std::to_string(step_) + ": " + e.what());
     }
     const ParseResult parsed = multipart ? ParseResult{std::nullopt, Rejection::kMalformed, std::nullopt,
                                                        "a command is one message part"}

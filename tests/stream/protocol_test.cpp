@@ -157,6 +157,7 @@ TEST(StreamProtocol, RepliesCarryStepStatusAndHPerKind) {
   rec.obs.step = 12;
   rec.command_kind = loop::Command::Kind::kTwist;
   rec.status = loop::StepStatus::kRelaxed;
+  rec.enforced = true;
   filter::FilterResult fr;
   fr.reason = "semantic rows relaxed";
   rec.filter_result = &fr;
@@ -168,6 +169,7 @@ TEST(StreamProtocol, RepliesCarryStepStatusAndHPerKind) {
   EXPECT_EQ(j["step"], 12);
   EXPECT_EQ(j["accepted"], true);
   EXPECT_EQ(j["status"], "relaxed");
+  EXPECT_EQ(j["enforced"], true);
   EXPECT_EQ(j["filter_reason"], "semantic rows relaxed");
   EXPECT_EQ(j["command"], "twist");
   EXPECT_DOUBLE_EQ(j["u_sent"][2].get<double>(), 0.25);

@@ -62,7 +62,7 @@ def test_a_streamed_episode_answers_with_certified_commands_and_stops_safely_whe
     for k, r in enumerate(replies):
         assert r["v"] == 1
         assert r["seq"] == len(stale) + k + 1 and r["step"] == replies[0]["step"] + k
-        assert r["status"] in ("certified", "relaxed"), r
+        assert r["status"] in ("certified", "relaxed") and r["enforced"] is True, r
         assert len(r["u_sent"]) == 7 and all(abs(u) <= m for u, m in zip(r["u_sent"], DQ_MAX))
         assert set(r["h_min"]) == {"sem", "env", "self", "lim"}
         assert all(h is None or h > 0 for h in r["h_min"].values()), r["h_min"]
@@ -74,8 +74,13 @@ def test_a_streamed_episode_answers_with_certified_commands_and_stops_safely_whe
     for r in replies:
         assert rows[r["step"]]["u_cert"] == pytest.approx(r["u_sent"], abs=1e-12)
     # After the client died: every later step is a stop, with the reason in the log ...
-    last = replies[-1]["step"]
-    stopped = rows[last + 1:]
+    # After the client died: every later step is a stop, with the reason in the log. A REQ client
+    # has at most one command in flight, so the episode may have used one more than we read.
+    first_stop = next(i for i in range(replies[-1]["step"] + 1, STEPS) if "operator_stop" in rows[i])
+    in_flight = first_stop - replies[-1]["step"] - 1
+    assert in_flight in (0, 1)
+    last = first_stop - 1
+    stopped = rows[first_stop:]
     assert all("no valid command" in row.get("operator_stop", "") for row in stopped), stopped[0]
     # ... decelerating within the FR3's acceleration limit to rest, and staying there. The loop's
     # stop ramp passes through the filter, whose rotation cost for the cup still corrects the wrist
@@ -92,9 +97,9 @@ def test_a_streamed_episode_answers_with_certified_commands_and_stops_safely_whe
 
     summary = json.load(open(episode["out"] / "summary.json"))
     s = summary["stream"]
-    assert s["accepted"] == COMMANDS_BEFORE_KILL
+    assert s["accepted"] == COMMANDS_BEFORE_KILL + in_flight
     assert s["timeouts"] == 1 and s["rejected"] == 0 and s["stale"] == len(stale)
-    assert s["steps_without_command"] == STEPS - 1 - last
+    assert s["steps_without_command"] == STEPS - first_stop
     assert "no valid command" in s["last_stop_reason"]
     assert any(w.startswith("stream: 1 timeouts") for w in summary["warnings"]), summary["warnings"]
     assert summary["violations"]["any"] == 0
