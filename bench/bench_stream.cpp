@@ -7,7 +7,8 @@
 //   when a command arrives while the previous step is still simulating (1 kHz: every time).
 // - BM_StreamFilter: the control step alone (StreamOperator -> diff IK -> the filter -> reply),
 //   the arm integrated kinematically: the stream's and the filter's share.
-// Counters: rtt_p50_us, rtt_p99_us, rtt_max_us; the time column is the mean round trip.
+// Counters: rtt_p50_us, rtt_p99_us, rtt_max_us, achieved_hz (commands per second actually
+// answered); the time column is the mean round trip.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -109,7 +110,8 @@ void drive(benchmark::State& state, const std::string& endpoint, const stream::S
   std::vector<double> rtt_us;
   std::uint64_t seq = 0;
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
-  auto next = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
+  auto next = start;
   char text[256];
   for (auto _ : state) {
     std::this_thread::sleep_until(next);
@@ -143,6 +145,9 @@ void drive(benchmark::State& state, const std::string& endpoint, const stream::S
   state.counters["rtt_p50_us"] = at(0.5);
   state.counters["rtt_p99_us"] = at(0.99);
   state.counters["rtt_max_us"] = rtt_us.back();
+  // Below the pacing rate when the server cannot keep up (each round trip then waits for the step before).
+  state.counters["achieved_hz"] =
+      static_cast<double>(rtt_us.size()) / std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   state.counters["stale"] = stats.stale;
   state.counters["rejected"] = stats.rejected;
 }
