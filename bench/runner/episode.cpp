@@ -300,6 +300,11 @@ EpisodeSummary write_summary(const EpisodeConfig& config, const EpisodeWorld& wo
 }  // namespace
 
 EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_dir, const CaseInputs* shared) {
+  if (config.operator_kind == "stream") {   // before a backend exists, as every input check
+    stream::check_timing(config.stream, config.robot.backend == "franka", 1.0 / config.robot.control_rate_hz,
+                         config.robot.realtime.watchdog_s);
+    stream::check_endpoint(config.stream);
+  }
   const std::unique_ptr<EpisodeWorld> world = build_episode_world(config, out_dir, shared);
   const OperatorSpec operator_spec{config.operator_kind, config.teleop, config.adversarial_speed_m_s, config.stream};
   const std::unique_ptr<loop::Operator> op = make_operator(operator_spec, world->scene, world->tcp_start, config.seed);

@@ -67,6 +67,30 @@ nlohmann::json to_json(const StreamStats& s) {
           {"last_stop_reason", s.last_stop_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.last_stop_reason)}};
 }
 
+void check_endpoint(const StreamSettings& settings) {
+  StreamSettings quiet = settings;
+  quiet.endpoint = resolved_endpoint(settings);
+  zmq::context_t context{1};
+  zmq::socket_t socket{context, zmq::socket_type::rep};
+  claim_ipc_path(quiet.endpoint);
+  try {
+    socket.set(zmq::sockopt::linger, 0);
+    socket.bind(quiet.endpoint);
+  } catch (const zmq::error_t& e) {
+    throw robot::ConfigError("stream.endpoint '" + core::one_line(quiet.endpoint, 80) + "': cannot bind (" + e.what() + ")");
+  }
+}
+
+void check_timing(const StreamSettings& settings, bool real_arm, double control_period_s, double watchdog_s) {
+  if (!real_arm || settings.timeout_s + control_period_s < watchdog_s) return;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "stream.timeout_s: %.3g s would hold the real arm's loop past the real-time watchdog (%.3g s) "
+                "while waiting for a command; use less than %.3g s (watchdog_s - control period)",
+                settings.timeout_s, watchdog_s, watchdog_s - control_period_s);
+  throw robot::ConfigError(buf);
+}
+
 double StreamOperator::monotonic_s() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);

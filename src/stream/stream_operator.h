@@ -36,6 +36,16 @@ struct StreamStats {
 };
 nlohmann::json to_json(const StreamStats& s);
 
+// Binds and releases settings' endpoint, throwing what the StreamOperator constructor would: lets
+// an episode refuse a busy or bad endpoint before it connects to a robot.
+void check_endpoint(const StreamSettings& settings);
+
+// Refuses (robot::ConfigError naming stream.timeout_s) a timeout with which waiting for a command
+// would hold a real-time backend past its watchdog: with the franka backend the loop's clock is
+// the arm's, so a step that waits timeout_s leaves the last command timeout_s + one control period
+// old. (In simulation the clock stands still while the step waits.)
+void check_timing(const StreamSettings& settings, bool real_arm, double control_period_s, double watchdog_s);
+
 class StreamOperator final : public loop::Operator {
  public:
   using Clock = std::function<double()>;   // seconds, the receiver's side of the age check

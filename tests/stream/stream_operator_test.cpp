@@ -247,6 +247,27 @@ TEST_F(StreamOperatorTest, ATcpWildcardPortIsResolved) {
   EXPECT_EQ(op->endpoint().find('*'), std::string::npos) << op->endpoint();
 }
 
+TEST_F(StreamOperatorTest, AnEndpointIsCheckedWithoutKeepingIt) {
+  EXPECT_NO_THROW(check_endpoint(settings));
+  auto op = make();   // free again
+  EXPECT_THROW(check_endpoint(settings), robot::ConfigError);
+}
+
+TEST(StreamTiming, OnTheRealArmAStepMayNotWaitPastTheWatchdog) {
+  StreamSettings s;
+  s.timeout_s = 0.5;
+  EXPECT_NO_THROW(check_timing(s, false, 1.0 / 45, 0.05)) << "in simulation the clock waits too";
+  try {
+    check_timing(s, true, 1.0 / 45, 0.05);
+    FAIL() << "0.5 s accepted";
+  } catch (const robot::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("stream.timeout_s: 0.5 s would hold the real arm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("less than 0.0278 s"), std::string::npos) << e.what();
+  }
+  s.timeout_s = 0.02;
+  EXPECT_NO_THROW(check_timing(s, true, 1.0 / 45, 0.05));
+}
+
 TEST(StreamSettings, ReadsAndChecksItsSection) {
   const StreamSettings s = parse_stream_settings({{"endpoint", "tcp://127.0.0.1:5555"}, {"timeout_s", 0.2}}, "cfg.json stream");
   EXPECT_EQ(s.endpoint, "tcp://127.0.0.1:5555");
