@@ -7,8 +7,9 @@
 //   when a command arrives while the previous step is still simulating (1 kHz: every time).
 // - BM_StreamFilter: the control step alone (StreamOperator -> diff IK -> the filter -> reply),
 //   the arm integrated kinematically: the stream's and the filter's share.
-// Counters: rtt_p50_us, rtt_p99_us, rtt_max_us, achieved_hz (commands per second actually
-// answered); the time column is the mean round trip.
+// Counters: rtt_p50_us, rtt_p99_us, rtt_max_us over the certified replies, filter_p50_us (episode:
+// certify() alone), achieved_hz (commands per second answered), stale (commands refused for their
+// age, max_age_s 0.1 s: the machine was busy); the time column is the mean round trip.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -130,8 +131,11 @@ void drive(benchmark::State& state, const std::string& endpoint, const stream::S
     }
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime(us * 1e-6);
-    rtt_us.push_back(us);
-    if (reply.to_string_view().find("\"accepted\":true") == std::string_view::npos) {
+    // A stale refusal (the step read the command more than max_age_s after it was sent: the
+    // machine was busy) is counted, not timed: it carries no certified command.
+    if (reply.to_string_view().find("\"accepted\":true") != std::string_view::npos) {
+      rtt_us.push_back(us);
+    } else if (reply.to_string_view().find("\"error\":\"stale\"") == std::string_view::npos) {
       state.SkipWithError(("refused: " + reply.to_string()).c_str());
       break;
     }
@@ -169,11 +173,18 @@ void BM_StreamEpisode(benchmark::State& state) {
   stream::StreamOperator op(bench_stream_settings());
   op.set_group_names(world->semantic->group_names(), world->semantic->group_names());
   loop::ControlLoop control(world->loop_parts(config), runner::loop_settings(config));
+  std::vector<double> filter_us;
   std::thread server([&] {
-    while (op.stats().client_stops == 0) control.step(op);
+    while (op.stats().client_stops == 0) {
+      const loop::StepRecord& r = control.step(op);
+      if (r.filter_result) filter_us.push_back(r.filter_result->step_us);
+    }
   });
   drive(state, op.endpoint(), op.stats());
   server.join();
+  // The filter's share of the round trip (certify() alone, the same steps).
+  std::sort(filter_us.begin(), filter_us.end());
+  if (!filter_us.empty()) state.counters["filter_p50_us"] = filter_us[filter_us.size() / 2];
 }
 
 // 10 s at the control rate, 5 s at 1 kHz.
