@@ -23,7 +23,6 @@ semsafe_library(semsafe_llm
     evaluation.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_knowledge_base.cpp
   DEPS semsafe_context semsafe_core nlohmann_json::nlohmann_json CURL::libcurl spdlog::spdlog Threads::Threads)
-target_compile_definitions(semsafe_llm PRIVATE SEMSAFE_SOURCE_DATA_DIR="${SEMSAFE_SOURCE_DATA_DIR}")
 
 # An OpenAI-compatible chat-completions server on 127.0.0.1 with scripted answers and faults, for
 # the tests and the benchmark (never for production use).

@@ -8,12 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/data_dir.h"
 #include "core/io.h"
 #include "llm/synth/query.h"
-
-#ifndef SEMSAFE_SOURCE_DATA_DIR
-#define SEMSAFE_SOURCE_DATA_DIR "."
-#endif
 
 namespace semsafe::llm {
 namespace {
@@ -44,10 +41,7 @@ std::string pct(double f) {
 
 }  // namespace
 
-std::string data_dir() {
-  if (const char* d = std::getenv("SEMSAFE_DATA_DIR"); d && *d) return d;
-  return SEMSAFE_SOURCE_DATA_DIR;
-}
+std::string data_dir() { return core::data_dir(); }
 
 CaseSet load_cases(const std::string& path) {
   CaseSet cases;

@@ -71,7 +71,7 @@ EvalReport run_eval_synth(const LlmConfig& config, const std::string& cases_path
 std::string run_table1(const LlmConfig& config, const std::string& cases_path, const std::string& out_path,
                        const std::string& command);
 
-// Where the repository's data lives: $SEMSAFE_DATA_DIR, else the source tree this was built from.
+// Where the repository's data lives: core::data_dir() (core/data_dir.h says which folder).
 std::string data_dir();
 
 }  // namespace semsafe::llm

@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/data_dir.h"
 #include "core/io.h"
 #include "core/key_check.h"
 #include "sim/scene_json.h"
@@ -15,16 +16,7 @@
 namespace semsafe::sim {
 namespace fs = std::filesystem;
 
-#ifndef SEMSAFE_SOURCE_DATA_DIR
-#define SEMSAFE_SOURCE_DATA_DIR "."
-#endif
-
 namespace {
-
-std::string data_dir() {
-  if (const char* env = std::getenv("SEMSAFE_DATA_DIR"); env && *env) return env;
-  return SEMSAFE_SOURCE_DATA_DIR;
-}
 
 struct Randomize { double xy_m = 0.0, yaw_rad = 0.0; };
 
@@ -172,8 +164,8 @@ std::vector<std::string> SceneDescription::labels() const {
   return out;
 }
 
-std::string scenes_dir() { return data_dir() + "/scenes"; }
-std::string models_dir() { return data_dir() + "/models"; }
+std::string scenes_dir() { return core::data_dir() + "/scenes"; }
+std::string models_dir() { return core::data_dir() + "/models"; }
 
 std::vector<std::string> list_scenes() {
   std::vector<std::string> names;
@@ -260,6 +252,9 @@ SceneDescription load_scene(const std::string& name_or_path, std::uint64_t seed)
     std::string known;
     for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
     const std::string guess = core::did_you_mean(name_or_path, {names.begin(), names.end()});
+    if (names.empty())   // a wrong data folder, not a wrong name: say where we looked
+      throw SceneError("unknown scene '" + core::one_line(name_or_path, 60) + "': no scenes in " + scenes_dir() +
+                       " (data folder from " + core::locate_data_dir().origin + "; set SEMSAFE_DATA_DIR)");
     throw SceneError("unknown scene '" + core::one_line(name_or_path, 60) + "'" + guess + " (known: " + known + ")");
   }
   std::string text;
