@@ -38,3 +38,6 @@ if(SEMSAFE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# `cmake --install build --prefix P`: libraries, headers, CLI, data and find_package(semsafe) files.
+include(cmake/SemsafeInstall.cmake)

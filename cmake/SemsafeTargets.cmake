@@ -1,12 +1,21 @@
 # Small helpers so that each area's CMakeLists.txt stays a list of its own targets.
+include(GNUInstallDirs)
 
 # semsafe_library(NAME SOURCES ... DEPS ...): a static library whose headers are included as
-# "area/file.h" relative to src/ or to the repository root.
+# "area/file.h" relative to src/ or to the repository root (include/semsafe/ once installed).
+# Every one is part of the installed package as semsafe::<NAME without semsafe_> (also an alias in
+# the build tree); cmake/SemsafeInstall.cmake installs and exports them all.
 function(semsafe_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/semsafe>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  string(REGEX REPLACE "^semsafe_" "" export_name ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name})
+  add_library(semsafe::${export_name} ALIAS ${name})
+  set_property(GLOBAL APPEND PROPERTY SEMSAFE_PACKAGE_LIBRARIES ${name})
 endfunction()
 
 # semsafe_gtest(NAME SOURCES ... DEPS ... [TIMEOUT s] [LABELS ...]): one GoogleTest executable,
