@@ -19,6 +19,9 @@ PACKAGES=(
   libcpp-httplib-dev
   libbenchmark-dev
   python3-matplotlib
+  # The command stream (ZeroMQ) and the Python bindings, client and tests (issue 15).
+  libzmq3-dev cppzmq-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-zmq
 )
 
 if [ "$(id -u)" -ne 0 ]; then
