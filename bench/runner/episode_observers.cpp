@@ -109,7 +109,8 @@ void StepLogObserver::on_step(const loop::StepRecord& r) {
   h_ideal_next_ = min_sem_env(reported_, group_h_ideal_);
   u_sent_prev_ = r.u_sent;
   row["operator_stop"] = r.operator_stop ? nlohmann::json(r.stop_reason) : nlohmann::json(nullptr);
-  row["compute_us"] = r.compute_us;   // operator + IK + filter + monitor (LoopTiming counts the late ones)
+  row["compute_us"] = r.compute_us;   // IK + filter + monitor (LoopTiming counts the late ones)
+  row["operator_us"] = r.operator_us;
   if (const filter::FilterResult* f = r.filter_result) {
     const bool fault = r.status == loop::StepStatus::kTrackingFault;
     row["status"] = fault ? "tracking_fault" : filter::to_string(f->status);

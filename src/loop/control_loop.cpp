@@ -134,13 +134,17 @@ Vector7d ControlLoop::uncertified(const Command& command, const Observation& obs
 }
 
 const StepRecord& ControlLoop::step_with(Operator* op, const Command* given) {
-  const auto t0 = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
   StepRecord& r = record_;
   r.obs = observe();
   r.tick_interval_s = step_ > 0 ? r.obs.t_s - prev_t_s_ : 0.0;
   prev_t_s_ = r.obs.t_s;
 
+  // The operator's time (a stream operator waits for its client) is apart from the loop's own.
+  const auto t_operator = Clock::now();
   Command command = op ? op->command(r.obs, dt_s_) : *given;
+  const auto t0 = Clock::now();
+  r.operator_us = std::chrono::duration<double, std::micro>(t0 - t_operator).count();
   // A joint velocity that is not finite never reaches the filter's cost or the backend.
   if (command.kind == Command::Kind::kJointVelocity && !command.dq.allFinite())
     command = Command::stop("operator sent a non-finite joint velocity");
@@ -181,7 +185,7 @@ const StepRecord& ControlLoop::step_with(Operator* op, const Command* given) {
     r.tracking = &*tracking_;
   }
   r.u_sent = u;
-  r.compute_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  r.compute_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
   r.late = r.compute_us > dt_s_ * 1e6;
   r.missed_deadline = r.tick_interval_s > kMissedDeadlinePeriods * dt_s_;
   compute_us_.push_back(r.compute_us);

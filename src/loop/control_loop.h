@@ -10,8 +10,8 @@
 // departure latches a stop), send, wait for the next tick. An operator that asks to stop, or a
 // tripped monitor, makes the loop decelerate the last command to zero within fr3::kDdqMax; the
 // stop ramp still passes through the filter, so even stopping is certified.
-// Timing: the compute time of each step (operator + IK + filter) against the control period (a
-// "late" step), and the backend's own tick interval against the period (a "missed deadline": the
+// Timing: the loop's compute time of each step (IK + filter + monitor; the operator's time is
+// measured apart) against the control period (a "late" step), and the backend's own tick interval against the period (a "missed deadline": the
 // real arm's clock moved on by more than 1.5 periods). Both go into LoopTiming and the record.
 #pragma once
 
@@ -89,7 +89,8 @@ struct StepRecord {
   // The reported filter's exact group h at q (SafetyFilter::evaluate); null without one.
   const std::vector<double>* reported_h = nullptr;
   const filter::TrackingMonitor* tracking = nullptr;   // null when not monitoring
-  double compute_us = 0;          // operator + IK + filter + monitor, wall clock
+  double operator_us = 0;         // the operator's command(), wall clock (a stream waits for its client)
+  double compute_us = 0;          // the loop's own work: IK + filter + monitor, wall clock
   double tick_interval_s = 0;     // backend clock since the previous step (0 at step 0)
   bool late = false;              // compute_us above the control period
   bool missed_deadline = false;   // tick_interval_s above 1.5 control periods
@@ -133,7 +134,7 @@ struct LoopParts {
 struct LoopTiming {
   double control_period_s = 0;
   int steps = 0;
-  int late_steps = 0;             // compute above the control period
+  int late_steps = 0;             // the loop's compute above the control period
   int missed_deadlines = 0;       // backend tick interval above 1.5 periods
   double compute_us_p50 = 0, compute_us_p99 = 0, compute_us_max = 0;
   double tick_interval_max_s = 0;

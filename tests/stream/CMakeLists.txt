@@ -30,6 +30,7 @@ if(SEMSAFE_STREAM_PYTHON)
       ENVIRONMENT "SEMSAFE_BIN=$<TARGET_FILE:semsafe>;SEMSAFE_DATA_DIR=${PROJECT_SOURCE_DIR}")
   endif()
 else()
-  message(WARNING "tests/stream: no python3 with zmq and pytest (apt-get install python3-zmq python3-pytest): "
-                  "the stream client's Python tests are not registered")
+  # scripts/install_deps.sh installs both; a test suite that silently lost these tests would pass for the wrong reason.
+  message(FATAL_ERROR "tests/stream: no python3 with zmq and pytest (apt-get install python3-zmq python3-pytest, "
+                      "or set SEMSAFE_STREAM_PYTHON; or configure with -DSEMSAFE_BUILD_TESTS=OFF)")
 endif()
