@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SEMSAFE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMSAFE_BUILD_BENCH "Build the benchmark programs" ON)
+option(SEMSAFE_BUILD_PYTHON "Build the Python bindings (src/python)" ON)
 option(SEMSAFE_WERROR "Treat warnings as errors" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -33,6 +34,9 @@ add_subdirectory(llm)
 add_subdirectory(filter)
 add_subdirectory(bench)
 add_subdirectory(src/cli)
+if(SEMSAFE_BUILD_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(SEMSAFE_BUILD_TESTS)
   enable_testing()

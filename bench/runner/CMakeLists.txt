@@ -7,3 +7,8 @@ semsafe_library(semsafe_runner
 semsafe_library(semsafe_episode_video
   SOURCES episode_video.cpp episode_video_log.cpp episode_video_draw.cpp
   DEPS semsafe_runner semsafe_render ${OpenCV_LIBS})
+# The filter and a steppable simulated episode as objects for outside programs (the Python
+# bindings in src/python): facades over the runner, with no logic of their own beyond checks.
+semsafe_library(semsafe_sessions
+  SOURCES filter_session.cpp sim_session.cpp
+  DEPS semsafe_runner)

@@ -1,0 +1,55 @@
+#include "convert.h"
+
+#include <sstream>
+
+#include "core/key_check.h"
+
+namespace semsafe::python {
+
+Eigen::VectorXd to_vector(const py::handle& value, int n, const char* name) {
+  // ensure() converts lists and other dtypes, and returns a null array (error cleared) when it cannot.
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a) {
+    throw py::value_error(std::string(name) + ": expected an array of " + std::to_string(n) + " numbers, got " +
+                          std::string(py::str(py::type::of(value).attr("__name__"))));
+  }
+  if (a.ndim() != 1 || a.shape(0) != n) {
+    std::ostringstream shape;
+    shape << "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) shape << (d ? ", " : "") << a.shape(d);
+    shape << (a.ndim() == 1 ? ",)" : ")");
+    throw py::value_error(std::string(name) + ": expected an array of " + std::to_string(n) + " numbers, got shape " +
+                          shape.str());
+  }
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+}
+
+py::array_t<double> to_numpy(const double* data, std::size_t n) {
+  py::array_t<double> out(static_cast<py::ssize_t>(n));
+  std::copy(data, data + n, out.mutable_data());
+  return out;
+}
+
+nlohmann::json to_json(const py::handle& value, const std::string& where) {
+  std::string text;
+  try {
+    text = py::module_::import("json").attr("dumps")(value, py::arg("allow_nan") = false).cast<std::string>();
+  } catch (const py::error_already_set& e) {
+    throw py::value_error(where + ": not representable as JSON (" + core::one_line(e.what(), 200) + ")");
+  }
+  nlohmann::json j;
+  try {
+    j = core::parse_json_strict(text);
+  } catch (const std::exception& e) {
+    throw py::value_error(where + ": not valid JSON (" + core::one_line(e.what(), 200) + ")");
+  }
+  if (core::json_depth(j) > core::kMaxJsonDepth)
+    throw py::value_error(where + ": nested more than " + std::to_string(core::kMaxJsonDepth) + " levels deep");
+  return j;
+}
+
+py::object to_python(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+}  // namespace semsafe::python
