@@ -126,12 +126,7 @@ void apply_context_argument(const std::string& argument, FilterSpec& spec) {
 
 FilterSession::FilterSession(const FilterSpec& spec) {
   // Everything that reads a file or a value comes first, each naming what it read.
-  filter::FilterSettings settings;
-  try {
-    settings = filter::filter_settings_from_json(spec.filter);
-  } catch (const filter::SettingsError& e) {
-    throw filter::SettingsError(std::string("filter settings: ") + e.what());
-  }
+  const filter::FilterSettings settings = filter::filter_settings_from_json(spec.filter);   // "filter settings: ..."
   const bool from_map = spec.pipeline.envelopes == EnvelopeSource::kMap;
   if (spec.scene.empty() && !from_map)
     throw robot::ConfigError("scene: empty (a scene name or path; only envelopes from a map folder need none)");
@@ -146,7 +141,12 @@ FilterSession::FilterSession(const FilterSpec& spec) {
   context_ = filter_context(spec, scene, objects);
   for (const auto& w : context_.warnings) warnings_.push_back("context: " + w);
   const std::string where = spec.context ? spec.context_where : "context";
-  const ContextMatch match = match_context_to_episode(context_, spec.held, objects, where);
+  ContextMatch match;
+  try {
+    match = match_context_to_episode(context_, spec.held, objects, where);
+  } catch (const std::runtime_error& e) {   // a context for another held object or scene: bad input
+    throw context::ContextError(e.what());
+  }
   warnings_.insert(warnings_.end(), match.warnings.begin(), match.warnings.end());
 
   const auto fitter = make_case_fitter(spec.pipeline);
