@@ -37,7 +37,8 @@ def test_reset_gives_an_observation_and_an_info(sim):
     assert obs["h"].shape == (len(sim.group_names),)
     assert obs["step"] == 0 and info["steps"] == 0 and info["done"] is False
     assert info["violations"] == []
-    assert sim.control_period_s == pytest.approx(1 / 45)
+    # 45 Hz in whole 1 ms physics steps: 22 ms
+    assert sim.control_period_s == pytest.approx(1 / 45, rel=0.02)
 
 
 def test_a_step_moves_the_arm_and_says_what_was_sent(sim):

@@ -33,6 +33,10 @@ void translate_errors() {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const py::builtin_exception&) {   // already a Python exception type: pybind11's own translator
+      throw;
+    } catch (const py::error_already_set&) {
+      throw;
     } catch (const semsafe::robot::ConfigError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const semsafe::llm::ConfigError& e) {

@@ -17,5 +17,5 @@ while not info["done"]:
     aim = np.clip(2.0 * (laptop - obs["tcp"]), -0.3, 0.3)   # m/s toward the laptop
     obs, info = sim.step(np.concatenate([aim, np.zeros(3)]))
     violations += len(info["violations"]) > 0
-print(f"closest to the laptop: {np.linalg.norm(laptop - obs['tcp']):.2f} m")
+print(f"TCP to laptop at the end: {np.linalg.norm(laptop - obs['tcp']):.2f} m")
 print("violations:", violations)
