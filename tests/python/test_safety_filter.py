@@ -140,3 +140,18 @@ def test_a_refused_command_leaves_the_filter_usable(laptop_filter, ready):
     with pytest.raises(ValueError):
         laptop_filter.certify(np.full(7, np.nan), np.zeros(7))
     assert laptop_filter.certify(ready, np.zeros(7)).status == "certified"
+
+
+def test_perceived_envelopes_and_the_map_they_leave_make_the_same_filter(tmp_path, ready):
+    scan = {"envelopes": "perception", "frames": 6, "width": 160, "height": 120, "noise": False}
+    perceived = semsafe.SafetyFilter("laptop_books", "cup of water", pipeline=scan, cases_dir=str(tmp_path))
+    assert perceived.semantic_envelopes == 4 and perceived.environment_envelopes == 3
+    (map_json,) = tmp_path.rglob("map.json")
+    from_map = semsafe.SafetyFilter("", "cup of water", map_dir=str(map_json.parent))
+    assert from_map.group_names == perceived.group_names
+    np.testing.assert_array_equal(from_map.evaluate(ready), perceived.evaluate(ready))
+
+
+def test_a_map_folder_that_is_not_one_is_a_value_error(tmp_path):
+    with pytest.raises(ValueError, match=str(tmp_path)):
+        semsafe.SafetyFilter("", "cup of water", map_dir=str(tmp_path))

@@ -137,3 +137,18 @@ def test_objects_and_context_are_the_scenes(sim):
     assert set(sim.objects) == {"table", "laptop", "books"}
     assert sim.objects["table"]["support"] is True
     assert sim.context["held"] == "cup of water"
+
+
+def test_a_run_configuration_file_sets_the_episode(tmp_path):
+    import json
+    path = tmp_path / "run.json"
+    path.write_text(json.dumps({"episode": {"steps": 3}, "robot": {"physics_rate_hz": 500}}))
+    sim = semsafe.Sim("laptop_books", "cup of water", config=str(path))
+    assert sim.episode_steps == 3
+    _, info = sim.reset()
+    for _ in range(3):
+        _, info = sim.step(np.zeros(6))
+    assert info["done"] is True
+    with pytest.raises(ValueError, match="run.json"):
+        path.write_text('{"episode": {"steps": "many"}}')
+        semsafe.Sim("laptop_books", "cup of water", config=str(path))
