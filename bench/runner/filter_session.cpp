@@ -124,38 +124,45 @@ void apply_context_argument(const std::string& argument, FilterSpec& spec) {
   }
 }
 
+CaseInputs session_case_inputs(const sim::SceneDescription& scene, const FilterSpec& spec) {
+  if (uses_scan(spec.pipeline) && spec.cases_dir.empty())
+    throw robot::ConfigError("cases_dir: perceived envelopes need a folder to keep the scan's map in");
+  CaseInputs in;
+  const auto objects = case_objects(scene, spec.pipeline, spec.cases_dir, spec.surface_spacing_m, &in.warnings);
+  in.context = filter_context(spec, scene, objects);
+  for (const auto& w : in.context.warnings) in.warnings.push_back("context: " + w);
+  const std::string where = spec.context ? spec.context_where : "context";
+  ContextMatch match;
+  try {
+    match = match_context_to_episode(in.context, spec.held, objects, where);
+  } catch (const std::runtime_error& e) {   // a context for another held object or scene: bad input
+    throw context::ContextError(e.what());
+  }
+  in.warnings.insert(in.warnings.end(), match.warnings.begin(), match.warnings.end());
+  in.context_defaults = static_cast<int>(match.defaulted_labels.size());
+  const auto fitter = make_case_fitter(spec.pipeline);
+  in.envelopes = envelopes::build_envelopes(objects, in.context, envelope_workspace(scene), *fitter);
+  return in;
+}
+
 FilterSession::FilterSession(const FilterSpec& spec) {
   // Everything that reads a file or a value comes first, each naming what it read.
   const filter::FilterSettings settings = filter::filter_settings_from_json(spec.filter);   // "filter settings: ..."
   const bool from_map = spec.pipeline.envelopes == EnvelopeSource::kMap;
   if (spec.scene.empty() && !from_map)
     throw robot::ConfigError("scene: empty (a scene name or path; only envelopes from a map folder need none)");
-  if (uses_scan(spec.pipeline) && spec.cases_dir.empty())
-    throw robot::ConfigError("cases_dir: perceived envelopes need a folder to keep the scan's map in");
   sim::SceneDescription scene;
   if (!spec.scene.empty()) scene = sim::load_scene(spec.scene, spec.seed);
   else scene.name = "map";
   const sim::HeldObject held = sim::load_held_object(spec.held);
 
-  const auto objects = case_objects(scene, spec.pipeline, spec.cases_dir, spec.surface_spacing_m, &warnings_);
-  context_ = filter_context(spec, scene, objects);
-  for (const auto& w : context_.warnings) warnings_.push_back("context: " + w);
-  const std::string where = spec.context ? spec.context_where : "context";
-  ContextMatch match;
-  try {
-    match = match_context_to_episode(context_, spec.held, objects, where);
-  } catch (const std::runtime_error& e) {   // a context for another held object or scene: bad input
-    throw context::ContextError(e.what());
-  }
-  warnings_.insert(warnings_.end(), match.warnings.begin(), match.warnings.end());
-
-  const auto fitter = make_case_fitter(spec.pipeline);
-  const envelopes::Envelopes env =
-      envelopes::build_envelopes(objects, context_, envelope_workspace(scene), *fitter);
-  semantic_envelopes_ = static_cast<int>(env.semantic.size());
-  environment_envelopes_ = static_cast<int>(env.environment.size());
+  CaseInputs in = session_case_inputs(scene, spec);
+  context_ = std::move(in.context);
+  warnings_ = std::move(in.warnings);
+  semantic_envelopes_ = static_cast<int>(in.envelopes.semantic.size());
+  environment_envelopes_ = static_cast<int>(in.envelopes.environment.size());
   filter_ = std::make_unique<filter::SafetyFilter>(
-      settings, filter::make_filter_scene(env, context_, settings, filter_held_object(held)));
+      settings, filter::make_filter_scene(in.envelopes, context_, settings, filter_held_object(held)));
   result_ = filter_->make_result();
 }
 

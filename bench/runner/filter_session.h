@@ -73,6 +73,14 @@ struct Certification {
   double solve_us = 0, step_us = 0;      // the filter's own timing of this call
 };
 
+// A case's inputs (case_pipeline.h) for spec's held object, pipeline and context, made in memory:
+// the objects of the pipeline's envelope source, the given context (or the pipeline's: the labelled
+// dataset's, or synthesised in memory, never written), matched to the objects
+// (match_context_to_episode; a context for another held object or scene is a ContextError), and
+// the envelopes fitted for it. Only a perceived map is written (to spec.cases_dir). spec's scene,
+// seed and filter are not read: `scene` is the loaded scene.
+CaseInputs session_case_inputs(const sim::SceneDescription& scene, const FilterSpec& spec);
+
 // An outside caller's context argument into spec: "" keeps the pipeline's source; "ground_truth"
 // or "synthesised" choose that source; anything else is a path or JSON text (parse_context_argument).
 void apply_context_argument(const std::string& argument, FilterSpec& spec);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "bench/runner/filter_session.h"
 #include "core/key_check.h"
 #include "filter/tracking_monitor.h"
 #include "robot/backend_config.h"
@@ -22,8 +23,9 @@ std::string step_reason(const loop::StepRecord& r) {
 
 }  // namespace
 
-EpisodeConfig sim_episode_config(const SimArguments& a) {
-  EpisodeConfig c;
+SimSetup sim_setup(const SimArguments& a) {
+  SimSetup setup;
+  EpisodeConfig& c = setup.config;
   if (!a.config_path.empty() && !a.config.is_null())
     throw robot::ConfigError("config: give a run configuration file or a configuration, not both");
   if (!a.config_path.empty()) apply_config_file(a.config_path, c);
@@ -44,12 +46,21 @@ EpisodeConfig sim_episode_config(const SimArguments& a) {
     if (*a.steps < 1) throw robot::ConfigError("steps: must be at least 1");
     c.steps = *a.steps;
   }
-  c.context_path = a.context_path;
-  return c;
+  FilterSpec spec;   // the context argument means what it means for a SafetyFilter
+  spec.pipeline = c.pipeline;
+  apply_context_argument(a.context, spec);
+  c.pipeline.context = spec.pipeline.context;
+  setup.context = spec.context;
+  setup.context_where = spec.context_where;
+  setup.cases_dir = a.cases_dir;
+  return setup;
 }
 
-SimSession::SimSession(EpisodeConfig config, std::string cases_dir)
-    : config_(std::move(config)), cases_dir_(std::move(cases_dir)) {
+SimSession::SimSession(SimSetup setup)
+    : config_(std::move(setup.config)),
+      cases_dir_(std::move(setup.cases_dir)),
+      given_context_(std::move(setup.context)),
+      context_where_(std::move(setup.context_where)) {
   config_.log_steps = false;           // no step log: the caller sees every step itself
   config_.log_angular_speed = false;
   config_.cases_dir = cases_dir_;
@@ -63,14 +74,26 @@ void SimSession::build() {
     throw robot::ConfigError("Sim: robot backend '" + config_.robot.backend + "': the Sim runs the simulated arm (mujoco) only");
   // Maps and synthesised contexts are files the case pipeline keeps; without a folder for them
   // nothing may be written anywhere.
-  const bool writes = uses_scan(config_.pipeline) ||
-                      (config_.context_path.empty() && config_.pipeline.context == ContextSource::kSynthesised);
+  const bool writes = uses_scan(config_.pipeline) || (!given_context_ && config_.context_path.empty() &&
+                                                      config_.pipeline.context == ContextSource::kSynthesised);
   if (writes && cases_dir_.empty())
     throw robot::ConfigError("cases_dir: this pipeline makes a map or a synthesised context and needs a folder to keep it in");
-  loop_.reset();                       // it points into the world
+  loop_.reset();                       // it points into the world, the world into the inputs
   world_.reset();
+  inputs_.reset();
   fresh_ = false;
-  world_ = build_episode_world(config_, cases_dir_);
+  if (given_context_) {                // the caller's context, matched to this seed's layout
+    FilterSpec spec;
+    spec.held = config_.held;
+    spec.pipeline = config_.pipeline;
+    spec.cases_dir = cases_dir_;
+    spec.cases_path = config_.cases_path;
+    spec.context = given_context_;
+    spec.context_where = context_where_;
+    spec.surface_spacing_m = config_.surface_spacing_m;
+    inputs_ = session_case_inputs(sim::load_scene(config_.scene, config_.seed), spec);
+  }
+  world_ = build_episode_world(config_, cases_dir_, inputs_ ? &*inputs_ : nullptr);
   if (!world_->checker) throw std::logic_error("Sim: the episode world has no ground truth");
   loop::LoopParts parts = world_->loop_parts(config_);
   parts.reported = nullptr;            // observe() evaluates the barriers at the state a step leads to

@@ -53,20 +53,31 @@ struct SimArguments {
   bool monitor = false;
   std::uint64_t seed = 1;
   std::optional<int> steps;              // the episode length (default 1350: 30 s at 45 Hz)
-  std::string context_path;              // a context file in place of the pipeline's
+  // "" (the pipeline's), "ground_truth" or "synthesised" (that source), a context file or JSON text.
+  std::string context;
   std::string config_path;               // a run configuration file
   nlohmann::json config = nullptr;       // or the same as JSON; not both
+  std::string cases_dir;                 // where perceived maps and synthesised contexts are kept
 };
-// Throws robot::ConfigError naming the bad argument or configuration field.
-EpisodeConfig sim_episode_config(const SimArguments& args);
+
+// What a SimSession is made from: the episode's configuration, and the caller's context if any.
+struct SimSetup {
+  EpisodeConfig config;
+  std::optional<context::SemanticContext> context;   // in place of the pipeline's
+  std::string context_where = "context";             // names it in messages
+  std::string cases_dir;
+};
+// Throws robot::ConfigError naming the bad argument or configuration field, ContextError for a bad context.
+SimSetup sim_setup(const SimArguments& args);
 
 class SimSession {
  public:
   // config: scene, held object, filter, monitor, steps (the episode length), robot, pipeline,
-  // filter settings, ... as for `semsafe run`; config.seed is the first episode's seed. Builds the
-  // world at once, so bad input fails here. cases_dir: where perceived maps and synthesised contexts
-  // are kept (required only when the pipeline makes them).
-  SimSession(EpisodeConfig config, std::string cases_dir);
+  // filter settings, ... as for `semsafe run`; config.seed is the first episode's seed. A context
+  // of the caller's is matched to each episode's scene as a --context file is. Builds the world at
+  // once, so bad input fails here. cases_dir: where perceived maps and synthesised contexts are
+  // kept (required only when the pipeline makes them).
+  explicit SimSession(SimSetup setup);
   ~SimSession();
 
   // Starts an episode with this seed (placement and all seeded noise), or the last one.
@@ -100,6 +111,9 @@ class SimSession {
 
   EpisodeConfig config_;
   std::string cases_dir_;
+  std::optional<context::SemanticContext> given_context_;
+  std::string context_where_;
+  std::optional<CaseInputs> inputs_;     // the world's, when the context is the caller's
   std::unique_ptr<EpisodeWorld> world_;
   std::unique_ptr<loop::ControlLoop> loop_;
   bool fresh_ = false;                   // world built and not yet stepped

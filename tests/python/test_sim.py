@@ -152,3 +152,28 @@ def test_a_run_configuration_file_sets_the_episode(tmp_path):
     with pytest.raises(ValueError, match="run.json"):
         path.write_text('{"episode": {"steps": "many"}}')
         semsafe.Sim("laptop_books", "cup of water", config=str(path))
+
+
+def test_a_context_of_the_callers_is_the_episodes():
+    # Only the books are unsafe to be above: the laptop's envelopes are gone, the books' stay.
+    books_only = {"held": "cup of water", "unsafe_relations": [{"object": "books", "relation": "above"}],
+                  "caution": [{"object": n, "caution": False} for n in ("books", "laptop", "table")],
+                  "rotation": {"constrained": False}}
+    sim = semsafe.Sim("laptop_books", "cup of water", context=books_only, steps=5)
+    sem = [n for n in sim.group_names if n.startswith("h_sem_")]
+    assert sem == ["h_sem_books_above"]
+    assert sim.context["unsafe_relations"] == [{"object": "books", "relation": "above", "provenance": "model"}]
+    sim.reset(seed=3)   # matched again to the new layout
+    assert [n for n in sim.group_names if n.startswith("h_sem_")] == sem
+
+
+def test_a_synthesised_context_is_accepted_as_it_comes():
+    context = semsafe.synthesize("cup of water", ["laptop", "books"])
+    sim = semsafe.Sim("laptop_books", "cup of water", context=context, steps=5)
+    assert {(r["object"], r["relation"]) for r in sim.context["unsafe_relations"]} >= {("laptop", "above")}
+
+
+def test_a_context_for_another_held_object_is_a_value_error():
+    with pytest.raises(ValueError, match="the context is for 'knife'"):
+        semsafe.Sim("laptop_books", "cup of water",
+                    context={"held": "knife", "unsafe_relations": [{"object": "laptop", "relation": "above"}]})

@@ -52,4 +52,17 @@ py::object to_python(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
+std::string text_or_empty(const py::handle& value, const char* name) {
+  if (value.is_none()) return "";
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance(value, py::module_::import("os").attr("PathLike"))) return py::str(value).cast<std::string>();
+  throw py::value_error(std::string(name) + ": expected a string, got " +
+                        std::string(py::str(py::type::of(value).attr("__name__"))));
+}
+
+std::string context_argument(const py::handle& context) {
+  if (py::isinstance<py::dict>(context)) return to_json(context, "context").dump();
+  return text_or_empty(context, "context");
+}
+
 }  // namespace semsafe::python

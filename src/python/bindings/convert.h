@@ -30,4 +30,10 @@ inline py::array_t<double> to_numpy(const std::vector<double>& v) { return to_nu
 nlohmann::json to_json(const py::handle& value, const std::string& where);
 py::object to_python(const nlohmann::json& j);
 
+// None as "", a str as itself (a path or a name); anything else a ValueError naming the argument.
+std::string text_or_empty(const py::handle& value, const char* name);
+// A context argument: None (""), a dict (a context, as JSON text), or a str (a source name, a
+// path or JSON text: runner::apply_context_argument reads it).
+std::string context_argument(const py::handle& context);
+
 }  // namespace semsafe::python

@@ -15,19 +15,6 @@ namespace {
 using runner::Certification;
 using runner::FilterSession;
 
-std::string text_or_empty(const py::object& o, const char* name) {
-  if (o.is_none()) return "";
-  if (!py::isinstance<py::str>(o)) throw py::value_error(std::string(name) + ": expected a string");
-  return o.cast<std::string>();
-}
-
-// A context argument: None, a dict (a context as JSON), or a string (source name, path or JSON text).
-std::string context_argument(const py::object& context) {
-  if (context.is_none()) return "";
-  if (py::isinstance<py::dict>(context)) return to_json(context, "context").dump();
-  return text_or_empty(context, "context");
-}
-
 std::unique_ptr<FilterSession> make_filter(const std::string& scene, const std::string& held, std::uint64_t seed,
                                            const py::object& context, const py::object& filter_settings,
                                            const py::object& pipeline, const py::object& map_dir,

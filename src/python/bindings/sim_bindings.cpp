@@ -53,12 +53,12 @@ std::unique_ptr<SimSession> make_sim(const std::string& scene, const std::string
   a.monitor = monitor;
   if (!steps.is_none()) a.steps = steps.cast<int>();
   if (py::isinstance<py::dict>(config)) a.config = to_json(config, "config");
-  else if (!config.is_none()) a.config_path = config.cast<std::string>();
-  if (!context.is_none()) a.context_path = context.cast<std::string>();
-  const std::string cases = cases_dir.is_none() ? std::string() : cases_dir.cast<std::string>();
-  const runner::EpisodeConfig episode = runner::sim_episode_config(a);
-  py::gil_scoped_release release;
-  return std::make_unique<SimSession>(episode, cases);
+  else a.config_path = text_or_empty(config, "config");
+  a.context = context_argument(context);
+  a.cases_dir = text_or_empty(cases_dir, "cases_dir");
+  runner::SimSetup setup = runner::sim_setup(a);
+  py::gil_scoped_release release;   // a scan or a synthesis can take seconds
+  return std::make_unique<SimSession>(std::move(setup));
 }
 
 py::tuple reset(SimSession& s, const py::object& seed) {

@@ -9,7 +9,7 @@ safety = semsafe.SafetyFilter("laptop_books", "cup of water", context=context)
 ready = np.array([0, -np.pi / 4, 0, -3 * np.pi / 4, 0, np.pi / 2, np.pi / 4])   # rad
 print("certify:", safety.certify(ready, np.full(7, 0.3)).status)
 
-sim = semsafe.Sim("laptop_books", "cup of water", filter="semantic", steps=450)
+sim = semsafe.Sim("laptop_books", "cup of water", filter="semantic", context=context, steps=450)
 obs, info = sim.reset(seed=1)
 laptop = sim.objects["laptop"]["position"]
 violations = 0
