@@ -121,7 +121,7 @@ def test_bad_twists_are_value_errors(sim, twist, message):
 @pytest.mark.parametrize("kwargs, message", [
     ({"scene": "no_such_scene"}, "unknown scene 'no_such_scene'"),
     ({"filter": "magic"}, "unknown filter 'magic'"),
-    ({"steps": 0}, "steps: must be at least 1"),
+    ({"steps": 0}, r"steps: must be a whole number in \[1, 3888000\]"),
     ({"config": {"episode": {"stepz": 3}}}, "did you mean 'steps'"),
     ({"config": {"robt": {}}}, "robt"),
     ({"config": {"pipeline": {"context": "synthesised"}}}, "cases_dir"),
@@ -177,3 +177,19 @@ def test_a_context_for_another_held_object_is_a_value_error():
     with pytest.raises(ValueError, match="the context is for 'knife'"):
         semsafe.Sim("laptop_books", "cup of water",
                     context={"held": "knife", "unsafe_relations": [{"object": "laptop", "relation": "above"}]})
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"steps": 10**12}, r"steps: must be a whole number in \[1, 3888000\]"),
+    ({"steps": 2.5}, "steps: must be a whole number"),
+    ({"seed": -1}, "seed: must be a whole number"),
+    ({"seed": True}, "seed: must be a whole number"),
+])
+def test_counts_out_of_range_are_value_errors_not_overflows(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        semsafe.Sim("laptop_books", "cup of water", **kwargs)
+
+
+def test_numpy_integers_are_whole_numbers():
+    sim = semsafe.Sim("laptop_books", "cup of water", seed=np.int64(3), steps=np.int32(2))
+    assert sim.seed == 3 and sim.episode_steps == 2

@@ -52,6 +52,20 @@ py::object to_python(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
+std::optional<long long> optional_whole(const py::handle& value, const char* name, long long lo, long long hi) {
+  if (value.is_none()) return std::nullopt;
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  // Python ints and numpy integers (anything with __index__), but not True / False.
+  if (py::isinstance<py::bool_>(value) || !PyIndex_Check(value.ptr()))
+    throw py::value_error(std::string(name) + ": must be a whole number in " + range);
+  const auto whole = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+  if (!whole) throw py::error_already_set();
+  // Compared as Python ints: a C++ cast of 10**30 would overflow.
+  if (whole < py::int_(lo) || whole > py::int_(hi))
+    throw py::value_error(std::string(name) + ": must be a whole number in " + range);
+  return whole.cast<long long>();
+}
+
 std::string text_or_empty(const py::handle& value, const char* name) {
   if (value.is_none()) return "";
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();

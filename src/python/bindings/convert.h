@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ inline py::array_t<double> to_numpy(const std::vector<double>& v) { return to_nu
 // naming `where` otherwise.
 nlohmann::json to_json(const py::handle& value, const std::string& where);
 py::object to_python(const nlohmann::json& j);
+
+// None as nullopt; a Python int in [lo, hi] as itself; anything else (a float, an int out of range)
+// a ValueError "<name>: must be a whole number in [lo, hi]".
+std::optional<long long> optional_whole(const py::handle& value, const char* name, long long lo, long long hi);
 
 // None as "", a str as itself (a path or a name); anything else a ValueError naming the argument.
 std::string text_or_empty(const py::handle& value, const char* name);

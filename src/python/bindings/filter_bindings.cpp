@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <memory>
 
 #include "bench/runner/filter_session.h"
@@ -15,14 +16,14 @@ namespace {
 using runner::Certification;
 using runner::FilterSession;
 
-std::unique_ptr<FilterSession> make_filter(const std::string& scene, const std::string& held, std::uint64_t seed,
+std::unique_ptr<FilterSession> make_filter(const std::string& scene, const std::string& held, const py::object& seed,
                                            const py::object& context, const py::object& filter_settings,
                                            const py::object& pipeline, const py::object& map_dir,
                                            const py::object& cases_dir) {
   runner::FilterSpec spec;
   spec.scene = scene;
   spec.held = held;
-  spec.seed = seed;
+  spec.seed = static_cast<std::uint64_t>(optional_whole(seed, "seed", 0, std::numeric_limits<long long>::max()).value_or(0));
   if (!pipeline.is_none()) spec.pipeline = runner::parse_pipeline_settings(to_json(pipeline, "pipeline"), "pipeline");
   if (!map_dir.is_none()) {
     spec.pipeline.envelopes = runner::EnvelopeSource::kMap;
@@ -66,7 +67,7 @@ py::object synthesize(const std::string& held, const std::vector<std::string>& l
   if (!strategy.is_none()) s.strategy = text_or_empty(strategy, "strategy");
   if (!cache_mode.is_none()) s.cache_mode = text_or_empty(cache_mode, "cache_mode");
   if (!cache_dir.is_none()) s.cache_dir = text_or_empty(cache_dir, "cache_dir");
-  if (!votes.is_none()) s.votes = votes.cast<int>();
+  if (const auto n = optional_whole(votes, "votes", 1, 101)) s.votes = static_cast<int>(*n);   // the CLI's range
   s.allow_fallback = allow_fallback;
   nlohmann::json context;
   {

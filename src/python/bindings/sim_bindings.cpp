@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <memory>
 
 #include "bench/runner/sim_session.h"
@@ -12,6 +13,11 @@ namespace semsafe::python {
 namespace {
 
 using runner::SimSession;
+
+std::optional<std::uint64_t> seed_of(const py::handle& seed) {
+  const auto s = optional_whole(seed, "seed", 0, std::numeric_limits<long long>::max());
+  return s ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(*s)) : std::nullopt;
+}
 
 py::dict observation_dict(const runner::SimObservation& o) {
   py::dict d;
@@ -43,15 +49,16 @@ py::dict info_dict(const SimSession& s) {
 py::tuple obs_info(const SimSession& s) { return py::make_tuple(observation_dict(s.observation()), info_dict(s)); }
 
 std::unique_ptr<SimSession> make_sim(const std::string& scene, const std::string& held, const std::string& filter,
-                                     std::uint64_t seed, const py::object& steps, bool monitor,
+                                     const py::object& seed, const py::object& steps, bool monitor,
                                      const py::object& config, const py::object& context, const py::object& cases_dir) {
   runner::SimArguments a;
   a.scene = scene;
   a.held = held;
   a.filter = filter;
-  a.seed = seed;
+  a.seed = seed_of(seed).value_or(a.seed);
   a.monitor = monitor;
-  if (!steps.is_none()) a.steps = steps.cast<int>();
+  // At most 24 h at 45 Hz, as a run configuration's episode "steps".
+  if (const auto n = optional_whole(steps, "steps", 1, 24 * 3600 * 45)) a.steps = static_cast<int>(*n);
   if (py::isinstance<py::dict>(config)) a.config = to_json(config, "config");
   else a.config_path = text_or_empty(config, "config");
   a.context = context_argument(context);
@@ -62,8 +69,7 @@ std::unique_ptr<SimSession> make_sim(const std::string& scene, const std::string
 }
 
 py::tuple reset(SimSession& s, const py::object& seed) {
-  std::optional<std::uint64_t> sd;
-  if (!seed.is_none()) sd = seed.cast<std::uint64_t>();
+  const std::optional<std::uint64_t> sd = seed_of(seed);
   {
     py::gil_scoped_release release;
     s.reset(sd);
