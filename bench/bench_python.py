@@ -6,6 +6,7 @@
    certified again and again by a SafetyFilter of the same scene, held object and context; the
    Python wall time per call (arrays in, Certificate out, u_cert read) is compared with the filter's
    own timing of the same call (Certificate.step_us, measured inside C++). Target: at most 2x.
+   (build/bench/bench_filter times the C++ step alone on a trajectory of its own.)
 2. semsafe.Sim.step against real time: simulated seconds per second over whole episodes (diff IK,
    filter, 22 physics steps of 1 ms, the exact barrier values and the ground-truth check of every
    state), per wall-clock second and per second of this process's CPU time (the machine may be
@@ -62,20 +63,22 @@ def record_states(steps):
 
 def certify_overhead(states, passes):
     f = semsafe.SafetyFilter("laptop_books", "cup of water")   # the Sim's context: the labelled dataset
-    ratios, python_us, cpp_us = [], [], []
+    ratios, python_us, cpp_us, cpu_us = [], [], [], []
     for _ in range(passes):
         f.reset()
         wall, inside = [], []
+        cpu0 = time.process_time()
         for q, u in states:
             start = time.perf_counter()
             c = f.certify(q, u)
             c.u_cert
             wall.append((time.perf_counter() - start) * 1e6)
             inside.append(c.step_us)
+        cpu_us.append((time.process_time() - cpu0) * 1e6 / len(states))
         python_us.append(statistics.median(wall))
         cpp_us.append(statistics.median(inside))
         ratios.append(sum(wall) / sum(inside))
-    return python_us, cpp_us, ratios
+    return python_us, cpp_us, ratios, cpu_us
 
 
 def main():
@@ -86,12 +89,13 @@ def main():
     a = p.parse_args()
 
     states = record_states(a.steps)
-    python_us, cpp_us, ratios = certify_overhead(states, a.passes)
+    python_us, cpp_us, ratios, cpu_us = certify_overhead(states, a.passes)
     report = {
         "certify": {
             "calls_per_pass": len(states), "passes": a.passes,
             "python_us_median": round(statistics.median(python_us), 1),
             "cpp_step_us_median": round(statistics.median(cpp_us), 1),
+            "python_cpu_us_per_call": round(statistics.median(cpu_us), 1),
             "python_over_cpp_total_time": round(statistics.median(ratios), 3),
             "target_at_most": 2.0,
         },
