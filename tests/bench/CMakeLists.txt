@@ -34,3 +34,7 @@ semsafe_gtest(runner_tracking_tests
   SOURCES tracking_monitor_test.cpp
   DEPS semsafe_runner
   TIMEOUT 120)
+semsafe_gtest(runner_session_tests
+  SOURCES sessions_test.cpp
+  DEPS semsafe_sessions
+  TIMEOUT 120)
