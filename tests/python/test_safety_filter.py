@@ -155,3 +155,10 @@ def test_perceived_envelopes_and_the_map_they_leave_make_the_same_filter(tmp_pat
 def test_a_map_folder_that_is_not_one_is_a_value_error(tmp_path):
     with pytest.raises(ValueError, match=str(tmp_path)):
         semsafe.SafetyFilter("", "cup of water", map_dir=str(tmp_path))
+
+
+def test_the_package_exports_the_extensions_names():
+    assert set(semsafe.__all__) == {"Certificate", "SafetyFilter", "Sim", "synthesize"}
+    assert semsafe.SafetyFilter.__module__.startswith("semsafe")
+    with pytest.raises(AttributeError, match="no attribute 'Safetyfilter'"):
+        semsafe.Safetyfilter
