@@ -71,6 +71,8 @@ context::SemanticContext filter_context(const FilterSpec& spec, const sim::Scene
   s.labels = labels;
   s.scene_description = scene.description;
   s.config = spec.pipeline.llm;
+  // As the case pipeline: fallback decisions are kept (conservative) and warned about, not refused.
+  s.allow_fallback = true;
   return context::context_from_json(synthesize_context(s));
 }
 
