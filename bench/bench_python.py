@@ -12,14 +12,20 @@
    state), per wall-clock second and per second of this process's CPU time (the machine may be
    shared: the CPU figure is what one free core gives). Also with the benchmark configurations'
    500 Hz physics. Target: at least 20x at 45 Hz.
+3. The GIL: certify and Sim.step each in two threads at once, their summed thread CPU time over
+   the wall time (up to 2 on two free cores when the calls release the GIL; at most 1 if they held
+   it), next to the same figure for hashlib.sha256, which releases it: a control for how many
+   cores were free.
 
     PYTHONPATH=build/python python3 bench/bench_python.py [--episodes 3] [--steps 450] [--passes 5]
 """
 
 import argparse
+import hashlib
 import json
 import os
 import statistics
+import threading
 import time
 
 import numpy as np
@@ -47,6 +53,51 @@ def sim_real_time_factors(episodes, steps, filter_mode, physics_rate_hz):
         wall_factors.append(simulated_s / (time.perf_counter() - wall0))
         cpu_factors.append(simulated_s / (time.process_time() - cpu0))
     return wall_factors, cpu_factors
+
+
+def parallel_cpu_over_wall(work_of, count):
+    """Two threads each running work_of(k) once: their summed thread CPU time over the wall time.
+    Above 1 they ran at the same time, which the GIL would forbid; near 1 with no free core (a
+    busy machine) it proves nothing."""
+    cpu = {}
+
+    def run(k):
+        start = time.thread_time()
+        work_of(k)
+        cpu[k] = time.thread_time() - start
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(count)]
+    start = time.perf_counter()
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return sum(cpu.values()) / (time.perf_counter() - start)
+
+
+def gil_figures(states, steps):
+    filters = [semsafe.SafetyFilter("laptop_books", "cup of water") for _ in range(2)]
+    sims = [semsafe.Sim("laptop_books", "cup of water", steps=steps) for _ in range(2)]
+
+    def certify_all(k):
+        for q, u in states * 4:
+            filters[k].certify(q, u)
+
+    def episode(k):
+        obs, info = sims[k].reset(seed=1)
+        policy = laptop_policy(sims[k])
+        while not info["done"]:
+            obs, info = sims[k].step(policy(obs))
+
+    data = b"x" * (1 << 24)
+
+    def hash_all(k):   # the control: hashlib releases the GIL for large buffers
+        for _ in range(8):
+            hashlib.sha256(data).digest()
+
+    return {"certify": round(parallel_cpu_over_wall(certify_all, 2), 2),
+            "sim_step": round(parallel_cpu_over_wall(episode, 2), 2),
+            "control_hashlib": round(parallel_cpu_over_wall(hash_all, 2), 2)}
 
 
 def record_states(steps):
@@ -108,6 +159,7 @@ def main():
             "real_time_factor_cpu_median": round(statistics.median(cpu), 1),
             "target_at_least": 20.0,
         }
+    report["two_threads_cpu_over_wall"] = gil_figures(states, a.steps)
     report["load_average_1min"] = os.getloadavg()[0]
     report["cpus"] = os.cpu_count()
     print(json.dumps(report, indent=2))
