@@ -14,6 +14,8 @@ pybind11_add_module(_semsafe MODULE
   bindings/module.cpp bindings/convert.cpp bindings/filter_bindings.cpp bindings/sim_bindings.cpp)
 target_link_libraries(_semsafe PRIVATE semsafe_sessions)
 set(SEMSAFE_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "PYTHONPATH of the built package")
+# FindPython3's variables are this directory's; the tests (tests/python) run the same interpreter.
+set(SEMSAFE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter the module is built for")
 set_target_properties(_semsafe PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SEMSAFE_PYTHON_DIR}/semsafe)
 
 # The package's Python files, copied next to the module whenever one changes.

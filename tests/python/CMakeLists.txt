@@ -4,7 +4,7 @@ if(NOT TARGET semsafe_python)
   return()
 endif()
 add_test(NAME python_bindings
-  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+  COMMAND ${SEMSAFE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(python_bindings PROPERTIES
   ENVIRONMENT "PYTHONPATH=${SEMSAFE_PYTHON_DIR};SEMSAFE_DATA_DIR=${PROJECT_SOURCE_DIR};SEMSAFE_CLI=$<TARGET_FILE:semsafe>"
