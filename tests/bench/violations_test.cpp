@@ -8,6 +8,7 @@
 
 #include "bench/runner/ground_truth_context.h"
 #include "bench/runner/violations.h"
+#include "llm/context/relation_geometry.h"
 #include "core/fr3_spec.h"
 
 namespace semsafe::runner {
@@ -85,9 +86,12 @@ TEST(TrueRegionLeftOf, IsTheSweepTowardsMinusY) {
 }
 
 TEST(TrueRegionNear, IsABallOfTheNearRadiusAroundTheParts) {
-  const auto near = region(SpatialRelation::kNear);   // 0.10 m
-  EXPECT_TRUE(near.contains({0.5, 0.0, 0.19}, kTol));
-  EXPECT_FALSE(near.contains({0.5, 0.0, 0.21}, kTol));
+  const auto near = region(SpatialRelation::kNear);
+  const double r = context::RelationGeometry{}.near_radius_m;   // the one definition, 0.20 m
+  EXPECT_TRUE(near.contains({0.5, 0.0, 0.1 + r - 0.01}, kTol));   // over the top at z = 0.1
+  EXPECT_FALSE(near.contains({0.5, 0.0, 0.1 + r + 0.01}, kTol));
+  EXPECT_TRUE(near.contains({0.6 + r - 0.01, 0.0, 0.05}, kTol));  // beside the footprint's +x edge
+  EXPECT_FALSE(near.contains({0.6 + r + 0.01, 0.0, 0.05}, kTol));
 }
 
 TEST(TrueRegionAround, GrowsHorizontallyAndUpButNotDown) {
