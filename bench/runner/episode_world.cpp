@@ -14,19 +14,6 @@ namespace {
 
 using filter::Vector7d;
 
-// The held object as the filter sees it: each part's bounding box in the TCP frame.
-filter::HeldObject filter_held_object(const sim::HeldObject& held) {
-  std::vector<filter::HeldPartBox> boxes;
-  for (const auto& p : held.parts) {
-    filter::HeldPartBox b;
-    b.center_tcp = p.pose.translation();
-    b.rotation_tcp = p.pose.linear();
-    b.half_extents = p.size;   // box/ellipsoid half-extents; cylinder (r, r, h/2); sphere (r, r, r)
-    boxes.push_back(b);
-  }
-  return filter::make_held_object(held.name, boxes);
-}
-
 context::SemanticContext geometric_only(context::SemanticContext c) {
   c.unsafe_relations.clear();
   c.caution.clear();
@@ -50,6 +37,18 @@ nlohmann::json barriers_below_zero(const filter::SafetyFilter& f, const Vector7d
 }
 
 }  // namespace
+
+filter::HeldObject filter_held_object(const sim::HeldObject& held) {
+  std::vector<filter::HeldPartBox> boxes;
+  for (const auto& p : held.parts) {
+    filter::HeldPartBox b;
+    b.center_tcp = p.pose.translation();
+    b.rotation_tcp = p.pose.linear();
+    b.half_extents = p.size;   // box/ellipsoid half-extents; cylinder (r, r, h/2); sphere (r, r, r)
+    boxes.push_back(b);
+  }
+  return filter::make_held_object(held.name, boxes);
+}
 
 filter::SafetyFilter* EpisodeWorld::acting(FilterMode mode) const {
   if (mode == FilterMode::kNone) return nullptr;

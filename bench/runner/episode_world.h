@@ -18,6 +18,7 @@
 #include "bench/runner/episode.h"
 #include "bench/runner/violations.h"
 #include "filter/safety_filter.h"
+#include "filter/semantic_adapter.h"
 #include "loop/control_loop.h"
 #include "robot/robot_backend.h"
 #include "sim/held_object.h"
@@ -53,6 +54,9 @@ struct EpisodeWorld {
 // bad input; never creates the backend before every input has been checked.
 std::unique_ptr<EpisodeWorld> build_episode_world(const EpisodeConfig& config, const std::string& out_dir,
                                                   const CaseInputs* shared = nullptr);
+
+// The held object as the filter sees it: each part's bounding box in the TCP frame.
+filter::HeldObject filter_held_object(const sim::HeldObject& held);
 
 // The loop settings of config (IK, enforce vs monitor, tracking monitor).
 loop::LoopSettings loop_settings(const EpisodeConfig& config);

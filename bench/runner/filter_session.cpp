@@ -1,5 +1,7 @@
 #include "bench/runner/filter_session.h"
 
+#include "bench/runner/episode_world.h"
+
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
@@ -18,19 +20,6 @@
 
 namespace semsafe::runner {
 namespace {
-
-// The held object as the filter sees it, as an episode builds it: each part's box in the TCP frame.
-filter::HeldObject filter_held_object(const sim::HeldObject& held) {
-  std::vector<filter::HeldPartBox> boxes;
-  for (const auto& p : held.parts) {
-    filter::HeldPartBox b;
-    b.center_tcp = p.pose.translation();
-    b.rotation_tcp = p.pose.linear();
-    b.half_extents = p.size;
-    boxes.push_back(b);
-  }
-  return filter::make_held_object(held.name, boxes);
-}
 
 llm::LlmConfig llm_config_of(const SynthesisSpec& spec) {
   if (!spec.config_path.empty() && !spec.config.is_null())

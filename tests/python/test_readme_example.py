@@ -24,9 +24,7 @@ def test_the_example_is_under_30_lines():
 def test_the_readme_shows_the_example_verbatim(repo):
     readme = (repo / "README.md").read_text()
     begin, end = "<!-- python-example begin -->", "<!-- python-example end -->"
-    if begin not in readme:
-        import pytest
-        pytest.skip("README.md has no python-example markers yet")
+    assert begin in readme and end in readme, "README.md lost its python-example markers"
     shown = readme.split(begin, 1)[1].split(end, 1)[0]
     code = shown.split("```python\n", 1)[1].split("```", 1)[0]
     assert code == EXAMPLE.read_text()
