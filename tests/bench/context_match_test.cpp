@@ -78,7 +78,9 @@ TEST(ContextMatch, ALabelTheContextDoesNotNameGetsAWarnedConservativeDefault) {
   EXPECT_TRUE(c.is_unsafe("laptop", SpatialRelation::kAbove));
   EXPECT_TRUE(c.has_caution("laptop"));
   for (const auto& r : c.unsafe_relations) {
-    if (r.object == "laptop") EXPECT_EQ(r.provenance, Provenance::kFallback);
+    if (r.object == "laptop") {
+      EXPECT_EQ(r.provenance, Provenance::kFallback);
+    }
   }
   EXPECT_EQ(c.warnings, m.warnings);
 }
