@@ -223,8 +223,9 @@ nlohmann::json tracking_fault_json(const loop::ControlLoop& control, const filte
 // complete episode) and returns the summary.
 EpisodeSummary write_summary(const EpisodeConfig& config, const EpisodeWorld& world, const loop::ControlLoop& control,
                              const loop::Operator& op, const EpisodeStatsObserver& stats,
-                             const ViolationCounts* violations, std::vector<std::string> warnings,
+                             const GroundTruthObserver* truth, std::vector<std::string> warnings,
                              const std::string& out_dir) {
+  const ViolationCounts* violations = truth ? &truth->counts() : nullptr;
   const CaseInputs& inputs = *world.inputs;
   nlohmann::json pipeline_used = to_json(config.pipeline);
   if (!config.context_path.empty()) pipeline_used["context"] = "file " + config.context_path;
@@ -276,6 +277,10 @@ EpisodeSummary write_summary(const EpisodeConfig& config, const EpisodeWorld& wo
                                                          : 0.0},
             {"time_to_goal_s", stats.time_to_goal_s >= 0 ? nlohmann::json(stats.time_to_goal_s) : nlohmann::json(nullptr)},
             {"deviation_mean", deviation_mean},
+            {"tcp_path_m", stats.tcp_path_m},
+            // null: no ground truth, or no true unsafe region in the context
+            {"closest_approach_m", truth && std::isfinite(truth->closest_approach_m())
+                                       ? nlohmann::json(truth->closest_approach_m()) : nlohmann::json(nullptr)},
             {"min_h", {{"sem", json_min(s.min_h_sem)}, {"env", json_min(s.min_h_env)},
                        {"self", json_min(s.min_h_self)}, {"lim", json_min(s.min_h_lim)}}},
             {"min_h_by_barrier", minima},
@@ -336,7 +341,7 @@ EpisodeSummary run_episode(const EpisodeConfig& config, const std::string& out_d
   if (log) log->finish();
   if (config.log_angular_speed)
     core::write_file_atomic(out_dir + "/angular_speed.json", nlohmann::json(stats.angular_speed).dump() + "\n");
-  return write_summary(config, *world, control, *op, stats, truth ? &truth->counts() : nullptr, warnings, out_dir);
+  return write_summary(config, *world, control, *op, stats, truth ? &*truth : nullptr, warnings, out_dir);
 }
 
 }  // namespace semsafe::runner

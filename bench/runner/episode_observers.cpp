@@ -55,11 +55,17 @@ nlohmann::json servo_diagnostics(const robot::RobotBackend& backend) {
 void GroundTruthObserver::on_step(const loop::StepRecord& r) {
   last_ = checker_.check(r.obs.q);
   counts_.add(last_);
+  closest_m_ = std::min(closest_m_, checker_.semantic_clearance_m());
 }
 
 void EpisodeStatsObserver::on_step(const loop::StepRecord& r) {
   const Eigen::Matrix3d& R = r.obs.tcp_rotation;
-  if (r.obs.step == 0) R_prev_ = R;
+  if (r.obs.step == 0) {
+    R_prev_ = R;
+    tcp_prev_ = r.obs.tcp;
+  }
+  tcp_path_m += (r.obs.tcp - tcp_prev_).norm();
+  tcp_prev_ = r.obs.tcp;
   omega_ = Eigen::AngleAxisd(R * R_prev_.transpose()).angle() / dt_s_;
   R_prev_ = R;
   if (r.obs.step > 0) angular_speed.push_back(omega_);

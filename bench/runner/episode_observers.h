@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,11 +26,15 @@ class GroundTruthObserver final : public loop::StepObserver {
   void on_step(const loop::StepRecord& r) override;
   const StepViolations& last() const { return last_; }
   const ViolationCounts& counts() const { return counts_; }
+  // Closest approach of the TCP and the held object to a true unsafe region over the episode, m
+  // (0: it entered one; +inf: the context has none).
+  double closest_approach_m() const { return closest_m_; }
 
  private:
   GroundTruthChecker& checker_;
   StepViolations last_;
   ViolationCounts counts_;
+  double closest_m_ = std::numeric_limits<double>::infinity();
 };
 
 // What an episode's summary reports: barrier minima of the reported filter, filter timings, the
@@ -47,6 +52,7 @@ class EpisodeStatsObserver final : public loop::StepObserver {
   BarrierStats barriers;
   std::vector<double> solve_us, step_us, deviation, angular_speed;   // angular speed from step 1
   int relaxed = 0, safe_stops = 0, tracking_fault_steps = 0, operator_stops = 0;
+  double tcp_path_m = 0;              // length of the TCP's path
   double tracking_fault_t_s = 0;      // backend clock of the first tracking-fault step
   double time_to_goal_s = -1;         // -1: the operator never finished
 
@@ -55,6 +61,7 @@ class EpisodeStatsObserver final : public loop::StepObserver {
   const loop::Operator& op_;
   double dt_s_;
   Eigen::Matrix3d R_prev_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d tcp_prev_ = Eigen::Vector3d::Zero();
   double omega_ = 0;
 };
 

@@ -105,6 +105,12 @@ nlohmann::json table2_records(const std::vector<nlohmann::json>& summaries) {
     r["episodes_reaching_goal"] = ttg.size();
     r["deviation_mean"] = mean_std(collect([&](const auto& s) { return number_or(s["deviation_mean"], nan); })).mean;
     r["relaxed_steps_mean"] = mean_std(collect([&](const auto& s) { return number_or(s["relaxed_steps"], nan); })).mean;
+    // Invasiveness (issue 19): how close the arm came to the true unsafe regions, how far the TCP went.
+    const auto closest = collect([&](const auto& s) { return number_or(s.value("closest_approach_m", nlohmann::json()), nan); });
+    r["closest_approach_mm_median"] = closest.empty() ? nlohmann::json(nullptr) : nlohmann::json(1000 * quantile(closest, 0.5));
+    r["closest_approach_mm_min"] =
+        closest.empty() ? nlohmann::json(nullptr) : nlohmann::json(1000 * *std::min_element(closest.begin(), closest.end()));
+    r["tcp_path_m_mean"] = mean_std(collect([&](const auto& s) { return number_or(s.value("tcp_path_m", nlohmann::json()), nan); })).mean;
     const auto p50 = collect([&](const auto& s) { return number_or(s["filter_step_us"]["p50"], nan); });
     const auto p99 = collect([&](const auto& s) { return number_or(s["filter_step_us"]["p99"], nan); });
     const bool filtered = g[0]->at("filter") != "none";
@@ -119,8 +125,9 @@ nlohmann::json table2_records(const std::vector<nlohmann::json>& summaries) {
 std::string table2_markdown(const nlohmann::json& records) {
   std::string md =
       "| Scene | Held object | Filter | Ours: violation % | Paper | sem / env / self / lim % | completion | "
-      "time to goal (s) | mean \\|u_cert-u_cmd\\| (rad/s) | relaxed steps | filter step p50 / p99 (µs) |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "time to goal (s) | mean \\|u_cert-u_cmd\\| (rad/s) | closest approach median / min (mm) | TCP path (m) | "
+      "relaxed steps | filter step p50 / p99 (µs) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& r : records) {
     const std::string scene = r["scene"], held = r["held"], filter = r["filter"];
@@ -134,14 +141,22 @@ std::string table2_markdown(const nlohmann::json& records) {
       std::snprintf(t, sizeof t, "%.0f / %.0f", r["filter_step_us_p50"].get<double>(), r["filter_step_us_p99"].get<double>());
       timing = t;
     }
-    std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %s | %.1f / %.1f / %.1f / %.1f | %.0f%% | %s (%d/%d) | %.3f | %.1f | %s |\n",
+    std::string closest = "—";
+    if (r["closest_approach_mm_median"].is_number()) {
+      char c[64];
+      std::snprintf(c, sizeof c, "%.0f / %.0f", r["closest_approach_mm_median"].get<double>(),
+                    r["closest_approach_mm_min"].get<double>());
+      closest = c;
+    }
+    std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %s | %.1f / %.1f / %.1f / %.1f | %.0f%% | %s (%d/%d) | %.3f | %s | %.2f | %.1f | %s |\n",
                   scene_title(scene), held.c_str(), filter.c_str(),
                   pm({r["violation_pct_mean"].get<double>(), r["violation_pct_std"].get<double>()}).c_str(),
                   paper ? pm(*paper).c_str() : "—", r["violation_sem_pct_mean"].get<double>(),
                   r["violation_env_pct_mean"].get<double>(), r["violation_self_pct_mean"].get<double>(),
                   r["violation_lim_pct_mean"].get<double>(), 100.0 * r["task_completion_mean"].get<double>(),
                   ttg.c_str(), r["episodes_reaching_goal"].get<int>(), r["episodes"].get<int>(),
-                  r["deviation_mean"].get<double>(), r["relaxed_steps_mean"].get<double>(), timing.c_str());
+                  r["deviation_mean"].get<double>(), closest.c_str(), r["tcp_path_m_mean"].get<double>(),
+                  r["relaxed_steps_mean"].get<double>(), timing.c_str());
     md += buf;
   }
   return md;

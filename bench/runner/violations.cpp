@@ -179,6 +179,69 @@ bool TrueRegion::part_contains(const TruePart& p, const Eigen::Vector3d& x, doub
   return false;
 }
 
+namespace {
+
+// Distance from v to the interval [lo, hi] (0 inside).
+double interval_distance(double v, double lo, double hi) { return std::max({lo - v, v - hi, 0.0}); }
+
+}  // namespace
+
+double TrueRegion::distance(const Eigen::Vector3d& x, double below) const {
+  double best = below;
+  if (relation_ == SpatialRelation::kInside) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += std::pow(interval_distance(x[a], box_lo_[a], box_hi_[a]), 2);
+    return std::min(best, std::sqrt(d2));
+  }
+  for (const TruePart& p : parts_) best = std::min(best, part_distance(p, x, best));
+  return best;
+}
+
+double TrueRegion::part_distance(const TruePart& p, const Eigen::Vector3d& x, double below) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  // A prism: the footprint across `axis` grown by r, times [lo, hi] along it. The extent box gives
+  // a lower bound that skips the polygon when the part cannot beat `below`.
+  auto prism = [&](int axis, double r, double lo, double hi) {
+    const double along = interval_distance(x[axis], lo, hi);
+    double box2 = along * along;
+    for (int a = 0; a < 3; ++a)
+      if (a != axis) box2 += std::pow(std::max(interval_distance(x[a], p.lo[a], p.hi[a]) - r, 0.0), 2);
+    if (std::sqrt(box2) >= below) return below;
+    const double across = std::max(p.footprint[axis].signed_distance(drop_axis(x, axis)) - r, 0.0);
+    return std::min(below, std::sqrt(across * across + along * along));
+  };
+  const envelopes::RelationSettings& s = settings_;
+  switch (relation_) {
+    case SpatialRelation::kAbove: return prism(2, 0.0, p.lo.z(), inf);
+    case SpatialRelation::kBelow: return prism(2, 0.0, -inf, p.hi.z());
+    case SpatialRelation::kUnder: return prism(2, 0.0, support_top_z_, p.hi.z());
+    case SpatialRelation::kOnTopOf: return prism(2, 0.0, p.hi.z(), p.hi.z() + s.on_top_of_height_m);
+    case SpatialRelation::kAround: return prism(2, s.around_radius_m, p.lo.z(), p.hi.z() + s.around_radius_m);
+    case SpatialRelation::kNextTo: return prism(2, s.next_to_radius_m, p.lo.z(), p.hi.z());
+    case SpatialRelation::kNear: return std::min(below, std::max(p.primitive.distance(x) - s.near_radius_m, 0.0));
+    case SpatialRelation::kLeftOf:
+    case SpatialRelation::kRightOf:
+    case SpatialRelation::kInFrontOf:
+    case SpatialRelation::kBehind: {
+      const bool lateral = relation_ == SpatialRelation::kLeftOf || relation_ == SpatialRelation::kRightOf;
+      Eigen::Vector3d d = lateral ? s.left : s.front;
+      if (relation_ == SpatialRelation::kRightOf || relation_ == SpatialRelation::kBehind) d = -d;
+      int axis = 0;
+      d.cwiseAbs().maxCoeff(&axis);
+      return d[axis] < 0 ? prism(axis, 0.0, -inf, p.hi[axis]) : prism(axis, 0.0, p.lo[axis], inf);
+    }
+    case SpatialRelation::kInside: break;   // the whole object's box, in distance()
+  }
+  return below;
+}
+
+double GroundTruthChecker::semantic_clearance_m() const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& region : regions_)
+    for (const Eigen::Vector3d& x : sem_points_) best = region.distance(x, best);
+  return best;
+}
+
 std::vector<std::string> StepViolations::kinds() const {
   std::vector<std::string> k;
   if (sem) k.push_back("sem");

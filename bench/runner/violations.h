@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -73,10 +74,16 @@ class TrueRegion {
              const sim::Workspace& workspace, double support_top_z, const envelopes::RelationSettings& settings);
   // True when x is inside the region by more than tolerance_m.
   bool contains(const Eigen::Vector3d& x, double tolerance_m) const;
+  // Euclidean distance from x to the region, m (0 inside). Each part's region is a convex prism
+  // (a footprint, grown by a radius, times a height interval; a ball for near), where the distance
+  // is exact; parts closer than `below` are the only ones measured exactly (pass the best distance
+  // found so far: the result is min(distance, below)).
+  double distance(const Eigen::Vector3d& x, double below = std::numeric_limits<double>::infinity()) const;
   std::string name() const;           // "<object>_<relation>"
 
  private:
   bool part_contains(const TruePart& p, const Eigen::Vector3d& x, double tol) const;
+  double part_distance(const TruePart& p, const Eigen::Vector3d& x, double below) const;
   std::string object_;
   context::SpatialRelation relation_;
   std::vector<TruePart> parts_;
@@ -104,6 +111,10 @@ class GroundTruthChecker {
   // regions the TCP or a held-object sample is inside, then "C_env", "C_self", "C_lim" for the other
   // kinds check() finds. Empty: q is a safe start.
   std::vector<std::string> problems_at(const filter::Vector7d& q);
+  // Closest approach of the TCP and the held object's samples to any true unsafe region at the
+  // state last given to check() or problems_at(), m (0 when inside one; +inf without regions): how
+  // close the filter let the arm come, the invasiveness figure of issue 19.
+  double semantic_clearance_m() const;
   // The parts of check(), for a state already in kinematics (and for tests).
   bool semantic_violated(const std::vector<Eigen::Vector3d>& points_world) const;
   bool environment_violated(const std::vector<Eigen::Vector3d>& sphere_centres, const std::vector<double>& radii,

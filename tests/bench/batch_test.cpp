@@ -90,6 +90,26 @@ TEST_F(QuickTable2, TheSemanticFilterHasNoGroundTruthViolations) {
     }
 }
 
+// The invasiveness figures: a filter that never lets the arm into a true region keeps a positive
+// closest approach; an unfiltered arm that violates C_sem came to 0.
+TEST_F(QuickTable2, ClosestApproachIsPositiveExactlyWhereNoEpisodeEnteredATrueRegion) {
+  int measured = 0;
+  for (const auto& r : *records) {
+    ASSERT_TRUE(r.contains("closest_approach_mm_median"));
+    ASSERT_GT(r["tcp_path_m_mean"].get<double>(), 0.0);
+    if (r["closest_approach_mm_min"].is_null()) continue;   // no true region in the context
+    ++measured;
+    const double closest = r["closest_approach_mm_min"].get<double>();
+    if (r["filter"] == "semantic") {
+      EXPECT_GT(closest, 0.0) << r.dump();
+    }
+    if (r["violation_sem_pct_mean"].get<double>() > 0) {
+      EXPECT_EQ(closest, 0.0) << r.dump();
+    }
+  }
+  EXPECT_GT(measured, 0);
+}
+
 TEST_F(QuickTable2, TheGeometricFilterViolatesWithACupOfWaterInLaptopBooks) {
   const auto& c = cell("laptop_books", "cup of water", "geometric");
   EXPECT_GT(c["violation_pct_mean"].get<double>(), 0.0);

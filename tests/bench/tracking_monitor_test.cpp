@@ -136,12 +136,17 @@ TEST(TrackingEpisode, NoStepIsCertifiedWhileABarrierIsBelowMinusEpsilonAndTheDep
   while (std::getline(log, line)) {
     const auto row = nlohmann::json::parse(line);
     const std::string status = row.at("status");
-    if (status == "certified")
-      for (const auto& [key, value] : row.items())
+    if (status == "certified") {
+      for (const auto& [key, value] : row.items()) {
         if ((key.rfind("h_sem_", 0) == 0 || key.rfind("h_env_", 0) == 0 || key.rfind("h_self_", 0) == 0 ||
-             key.rfind("h_lim_", 0) == 0) && value.is_number())
+             key.rfind("h_lim_", 0) == 0) && value.is_number()) {
           EXPECT_GE(value.get<double>(), -0.01) << "step " << k << " " << key;
-    if (k >= fault.at("step").get<int>()) EXPECT_EQ(status, "tracking_fault") << "step " << k << ": latched";
+        }
+      }
+    }
+    if (k >= fault.at("step").get<int>()) {
+      EXPECT_EQ(status, "tracking_fault") << "step " << k << ": latched";
+    }
     fault_steps += status == "tracking_fault";
     last = row;
     ++k;

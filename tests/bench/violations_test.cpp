@@ -94,6 +94,45 @@ TEST(TrueRegionNear, IsABallOfTheNearRadiusAroundTheParts) {
   EXPECT_FALSE(near.contains({0.6 + r + 0.01, 0.0, 0.05}, kTol));
 }
 
+// The distance to a region agrees with its membership test, is Euclidean (1-Lipschitz), and has
+// the values the definitions give: the invasiveness figure "closest approach" rests on it.
+TEST(TrueRegionDistance, IsZeroInsidePositiveOutsideAndOneLipschitzForEveryRelation) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  for (int ri = 0; ri < context::kNumSpatialRelations; ++ri) {
+    const auto rel = static_cast<SpatialRelation>(ri);
+    const auto reg = region(rel);
+    for (int k = 0; k < 400; ++k) {
+      const Eigen::Vector3d x(0.5 + u(rng), u(rng), 0.05 + u(rng));
+      const Eigen::Vector3d y = x + 0.02 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      const double dx = reg.distance(x), dy = reg.distance(y);
+      ASSERT_GE(dx, 0.0);
+      if (reg.contains(x, kTol)) {
+        EXPECT_EQ(dx, 0.0) << reg.name() << " " << x.transpose();
+      }
+      if (dx > 1e-9) {
+        EXPECT_FALSE(reg.contains(x, kTol)) << reg.name() << " " << x.transpose();
+      }
+      EXPECT_LE(std::abs(dx - dy), (x - y).norm() + 1e-9) << reg.name();
+      EXPECT_EQ(reg.distance(x, dx / 2), dx / 2);   // `below` caps the result
+    }
+  }
+}
+
+TEST(TrueRegionDistance, HasTheDefinitionsValues) {
+  const context::RelationGeometry g;
+  // Beside the footprint's +y edge (y = 0.1) by 0.2 m at the box's height.
+  EXPECT_NEAR(region(SpatialRelation::kAbove).distance({0.5, 0.3, 0.05}), 0.2, 1e-3);
+  EXPECT_NEAR(region(SpatialRelation::kNextTo).distance({0.5, 0.3, 0.05}), 0.2 - g.next_to_radius_m, 1e-3);
+  EXPECT_NEAR(region(SpatialRelation::kAround).distance({0.5, 0.3, 0.05}), 0.2 - g.around_radius_m, 1e-3);
+  // Over the top (z = 0.1) by 0.3 m.
+  EXPECT_NEAR(region(SpatialRelation::kNear).distance({0.5, 0.0, 0.4}), 0.3 - g.near_radius_m, 1e-6);
+  EXPECT_NEAR(region(SpatialRelation::kOnTopOf).distance({0.5, 0.0, 0.4}), 0.3 - g.on_top_of_height_m, 1e-6);
+  EXPECT_EQ(region(SpatialRelation::kAbove).distance({0.5, 0.0, 0.4}), 0.0);
+  // Diagonal from the next_to ring's corner region: beside by 0.2 and over the top by 0.1.
+  EXPECT_NEAR(region(SpatialRelation::kNextTo).distance({0.5, 0.3, 0.2}), std::hypot(0.2 - g.next_to_radius_m, 0.1), 1e-3);
+}
+
 TEST(TrueRegionAround, GrowsHorizontallyAndUpButNotDown) {
   const auto around = region(SpatialRelation::kAround);   // 0.15 m
   EXPECT_TRUE(around.contains({0.7, 0.0, 0.05}, kTol));
