@@ -237,8 +237,20 @@ double TrueRegion::part_distance(const TruePart& p, const Eigen::Vector3d& x, do
 
 double GroundTruthChecker::semantic_clearance_m() const {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& region : regions_)
+  if (sem_points_.empty()) return best;
+  // The TCP first (the first point) for a good bound; then a region is measured point by point
+  // only if the held object's bounding ball could come closer than that bound.
+  for (const auto& region : regions_) best = region.distance(sem_points_[0], best);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& x : sem_points_) centre += x;
+  centre /= static_cast<double>(sem_points_.size());
+  double radius = 0;
+  for (const Eigen::Vector3d& x : sem_points_) radius = std::max(radius, (x - centre).norm());
+  for (const auto& region : regions_) {
+    if (best == 0) break;
+    if (region.distance(centre, best + radius) - radius >= best) continue;
     for (const Eigen::Vector3d& x : sem_points_) best = region.distance(x, best);
+  }
   return best;
 }
 
