@@ -73,15 +73,16 @@ def test_a_streamed_episode_answers_with_certified_commands_and_stops_safely_whe
     # The step log's certified command is what the client was told.
     for r in replies:
         assert rows[r["step"]]["u_cert"] == pytest.approx(r["u_sent"], abs=1e-12)
-    # After the client died: every later step is a stop, with the reason in the log ...
+        assert rows[r["step"]]["operator_stop"] is None
     # After the client died: every later step is a stop, with the reason in the log. A REQ client
     # has at most one command in flight, so the episode may have used one more than we read.
-    first_stop = next(i for i in range(replies[-1]["step"] + 1, STEPS) if "operator_stop" in rows[i])
+    # (Every row has "operator_stop": null, or the reason the step stopped.)
+    first_stop = next(i for i in range(replies[-1]["step"] + 1, STEPS) if rows[i]["operator_stop"])
     in_flight = first_stop - replies[-1]["step"] - 1
     assert in_flight in (0, 1)
     last = first_stop - 1
     stopped = rows[first_stop:]
-    assert all("no valid command" in row.get("operator_stop", "") for row in stopped), stopped[0]
+    assert all("no valid command" in (row["operator_stop"] or "") for row in stopped), stopped[0]
     # ... decelerating within the FR3's acceleration limit to rest, and staying there. The loop's
     # stop ramp passes through the filter, whose rotation cost for the cup still corrects the wrist
     # a little: the certified speed falls steadily (not in one step) to zero.
