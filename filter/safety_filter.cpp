@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "filter/barriers/joint_position_barrier.h"
+#include "filter/stop_ramp.h"
 #include "filter/barriers/self_collision_barrier.h"
 
 namespace semsafe::filter {
@@ -144,11 +145,7 @@ void SafetyFilter::limit_acceleration(VelocityBox& box) const {
 }
 
 void SafetyFilter::safe_stop(const char* reason, FilterResult& out) {
-  for (int j = 0; j < fr3::kDof; ++j) {
-    const double dv = fr3::kDdqMax[j] * settings_.dt_s;
-    const double v = u_prev_[j];
-    out.u_cert[j] = v > 0.0 ? std::max(0.0, v - dv) : std::min(0.0, v + dv);
-  }
+  out.u_cert = decelerated(u_prev_, settings_.dt_s);
   out.status = FilterStatus::kSafeStop;
   out.reason = reason;
   ++safe_stops_;

@@ -1,5 +1,7 @@
 #include "filter/tracking_monitor.h"
 
+#include "filter/stop_ramp.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -70,12 +72,7 @@ void TrackingMonitor::sent(const Vector7d& u, bool certified) {
 }
 
 TrackingMonitor::Vector7d TrackingMonitor::stop_command(double dt_s) const {
-  Vector7d u = u_prev_;
-  for (int j = 0; j < 7; ++j) {
-    const double dv = settings_.ddq_stop_rad_s2[j] * dt_s;
-    u[j] = u[j] > 0 ? std::max(0.0, u[j] - dv) : std::min(0.0, u[j] + dv);
-  }
-  return u;
+  return decelerated(u_prev_, dt_s, settings_.ddq_stop_rad_s2);
 }
 
 }  // namespace semsafe::filter

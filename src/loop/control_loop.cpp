@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/fr3_spec.h"
+#include "filter/stop_ramp.h"
 
 namespace semsafe::loop {
 namespace {
@@ -111,15 +111,6 @@ void ControlLoop::run(Operator& op, int steps) {
   for (int k = 0; k < steps; ++k) step(op);
 }
 
-Vector7d ControlLoop::stop_ramp() const {
-  Vector7d u = u_prev_sent_;
-  for (int j = 0; j < 7; ++j) {
-    const double dv = fr3::kDdqMax[j] * dt_s_;
-    u[j] = std::abs(u[j]) <= dv ? 0.0 : u[j] - std::copysign(dv, u[j]);
-  }
-  return u;
-}
-
 Vector7d ControlLoop::uncertified(const Command& command, const Observation& obs) {
   switch (command.kind) {
     case Command::Kind::kTwist: {
@@ -128,9 +119,9 @@ Vector7d ControlLoop::uncertified(const Command& command, const Observation& obs
       return ik_.solve(obs.q, xdot);
     }
     case Command::Kind::kJointVelocity: return command.dq;
-    case Command::Kind::kStop: return stop_ramp();
+    case Command::Kind::kStop: return filter::decelerated(u_prev_sent_, dt_s_);
   }
-  return stop_ramp();
+  return filter::decelerated(u_prev_sent_, dt_s_);
 }
 
 const StepRecord& ControlLoop::step_with(Operator* op, const Command* given) {

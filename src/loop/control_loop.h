@@ -163,7 +163,6 @@ class ControlLoop {
  private:
   const StepRecord& step_with(Operator* op, const Command* command);
   Vector7d uncertified(const Command& command, const Observation& obs);
-  Vector7d stop_ramp() const;
 
   LoopParts parts_;
   LoopSettings settings_;
