@@ -144,6 +144,21 @@ void SafetyFilter::limit_acceleration(VelocityBox& box) const {
   }
 }
 
+KindMinima kind_minima(const std::vector<std::string>& group_names, const std::vector<double>& group_h) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  KindMinima m{kInf, kInf, kInf, kInf};
+  const std::size_t n = std::min(group_names.size(), group_h.size());
+  for (std::size_t g = 0; g < n; ++g) {
+    const double v = std::isnan(group_h[g]) ? -kInf : group_h[g];
+    const std::string& s = group_names[g];
+    if (s.rfind("h_sem_", 0) == 0) m.sem = std::min(m.sem, v);
+    else if (s.rfind("h_env_", 0) == 0) m.env = std::min(m.env, v);
+    else if (s.rfind("h_self_", 0) == 0) m.self = std::min(m.self, v);
+    else if (s.rfind("h_lim_", 0) == 0) m.lim = std::min(m.lim, v);
+  }
+  return m;
+}
+
 void SafetyFilter::safe_stop(const char* reason, FilterResult& out) {
   out.u_cert = decelerated(u_prev_, settings_.dt_s);
   out.status = FilterStatus::kSafeStop;

@@ -57,6 +57,14 @@ struct FilterResult {
   double step_us = 0.0;            // the whole certify() call
 };
 
+// Smallest h per barrier kind over a filter's groups, told apart by their names' prefixes (h_sem_,
+// h_env_, h_self_, h_lim_): +inf for a kind without a group, -inf where an h is NaN (a barrier that
+// cannot be evaluated counts as violated, never as far away).
+struct KindMinima {
+  double sem, env, self, lim;
+};
+KindMinima kind_minima(const std::vector<std::string>& group_names, const std::vector<double>& group_h);
+
 class SafetyFilter {
  public:
   // Throws SettingsError / std::invalid_argument naming what is wrong.

@@ -17,12 +17,8 @@ double nan_as_violated(double h) { return std::isnan(h) ? -std::numeric_limits<d
 
 // Smallest semantic or environment h in group_h (the barriers the audit found going negative).
 double min_sem_env(const filter::SafetyFilter& f, const std::vector<double>& group_h) {
-  double m = std::numeric_limits<double>::infinity();
-  for (size_t g = 0; g < group_h.size(); ++g) {
-    const std::string& n = f.group_names()[g];
-    if (n.rfind("h_sem_", 0) == 0 || n.rfind("h_env_", 0) == 0) m = std::min(m, nan_as_violated(group_h[g]));
-  }
-  return m;
+  const filter::KindMinima m = filter::kind_minima(f.group_names(), group_h);
+  return std::min(m.sem, m.env);
 }
 
 nlohmann::json bool_joints(const std::array<bool, 7>& b) {

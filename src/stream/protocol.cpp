@@ -154,20 +154,6 @@ std::optional<OrderAndAge> check_order_and_age(const Request& request, std::opti
   return std::nullopt;
 }
 
-KindMinima kind_minima(const std::vector<std::string>& names, const std::vector<double>& h) {
-  KindMinima m{kInf, kInf, kInf, kInf};
-  const std::size_t n = std::min(names.size(), h.size());
-  for (std::size_t g = 0; g < n; ++g) {
-    const double v = std::isnan(h[g]) ? -kInf : h[g];
-    const std::string& s = names[g];
-    if (s.rfind("h_sem_", 0) == 0) m.sem = std::min(m.sem, v);
-    else if (s.rfind("h_env_", 0) == 0) m.env = std::min(m.env, v);
-    else if (s.rfind("h_self_", 0) == 0) m.self = std::min(m.self, v);
-    else if (s.rfind("h_lim_", 0) == 0) m.lim = std::min(m.lim, v);
-  }
-  return m;
-}
-
 nlohmann::json accepted_reply(std::uint64_t seq, const loop::StepRecord& record, const KindMinima& h, double age_s) {
   nlohmann::json j = {{"v", kProtocolVersion},
                       {"seq", seq},

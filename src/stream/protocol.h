@@ -64,12 +64,10 @@ struct OrderAndAge {
 std::optional<OrderAndAge> check_order_and_age(const Request& request, std::optional<std::uint64_t> last_seq,
                                                double now_s, double max_age_s, double future_tolerance_s);
 
-// Smallest h per kind over the groups named h_sem_*, h_env_*, h_self_*, h_lim_*; +inf when a kind
-// has no group (written as null). A NaN h counts as violated (-inf, written as "nan").
-struct KindMinima {
-  double sem, env, self, lim;
-};
-KindMinima kind_minima(const std::vector<std::string>& names, const std::vector<double>& h);
+// Smallest h per kind (filter/safety_filter.h): +inf when a kind has no group (written as null), a
+// NaN h as violated (-inf, written as "nan").
+using filter::KindMinima;
+using filter::kind_minima;
 
 // The reply to an accepted command, after its step: what was sent and why.
 nlohmann::json accepted_reply(std::uint64_t seq, const loop::StepRecord& record, const KindMinima& h,

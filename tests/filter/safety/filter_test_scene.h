@@ -79,18 +79,11 @@ inline Vector7d start_q() {
   return q;
 }
 
-struct KindMinima { double sem, env, self, lim; };
-
+// The exact smallest h per kind at q (filter::kind_minima over SafetyFilter::evaluate).
 inline KindMinima kind_minima(const SafetyFilter& f, const Vector7d& q) {
   std::vector<double> h;
   f.evaluate(q, h);
-  KindMinima m{1e300, 1e300, 1e300, 1e300};
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const std::string& n = f.group_names()[i];
-    double* slot = n.rfind("h_sem_", 0) == 0 ? &m.sem : n.rfind("h_env_", 0) == 0 ? &m.env : n.rfind("h_self_", 0) == 0 ? &m.self : &m.lim;
-    *slot = std::min(*slot, h[i]);
-  }
-  return m;
+  return filter::kind_minima(f.group_names(), h);
 }
 
 inline double min_of(const KindMinima& m) { return std::min({m.sem, m.env, m.self, m.lim}); }
