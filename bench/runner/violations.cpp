@@ -135,6 +135,18 @@ bool TrueRegion::contains(const Eigen::Vector3d& x, double tol) const {
   return std::any_of(parts_.begin(), parts_.end(), [&](const TruePart& p) { return part_contains(p, x, tol); });
 }
 
+TrueRegion::Sweep TrueRegion::sweep() const {
+  // left_of sweeps along settings.left (-y by default), right_of opposite; in_front_of along
+  // settings.front, behind opposite. The settings' directions are axis-aligned.
+  const bool lateral = relation_ == SpatialRelation::kLeftOf || relation_ == SpatialRelation::kRightOf;
+  Eigen::Vector3d d = lateral ? settings_.left : settings_.front;
+  if (relation_ == SpatialRelation::kRightOf || relation_ == SpatialRelation::kBehind) d = -d;
+  Sweep w;
+  d.cwiseAbs().maxCoeff(&w.axis);
+  w.towards_minus = d[w.axis] < 0;
+  return w;
+}
+
 bool TrueRegion::part_contains(const TruePart& p, const Eigen::Vector3d& x, double tol) const {
   const double inf = std::numeric_limits<double>::infinity();
   // The extent box rejects most points before the polygon distance.
@@ -161,18 +173,13 @@ bool TrueRegion::part_contains(const TruePart& p, const Eigen::Vector3d& x, doub
     case SpatialRelation::kNextTo:
       return near_foot(settings_.next_to_radius_m) && within(x.z(), p.lo.z(), p.hi.z(), tol);
     case SpatialRelation::kNear: return p.primitive.distance(x) < settings_.near_radius_m - tol;
-    // left_of sweeps along settings.left (-y by default): the region is on the object's low-y side.
     case SpatialRelation::kLeftOf:
     case SpatialRelation::kRightOf:
     case SpatialRelation::kInFrontOf:
     case SpatialRelation::kBehind: {
-      const bool lateral = relation_ == SpatialRelation::kLeftOf || relation_ == SpatialRelation::kRightOf;
-      Eigen::Vector3d d = lateral ? settings_.left : settings_.front;
-      if (relation_ == SpatialRelation::kRightOf || relation_ == SpatialRelation::kBehind) d = -d;
-      int axis = 0;
-      d.cwiseAbs().maxCoeff(&axis);   // the settings' directions are axis-aligned
-      if (!in_foot(axis)) return false;
-      return d[axis] < 0 ? within(x[axis], -inf, p.hi[axis], tol) : within(x[axis], p.lo[axis], inf, tol);
+      const Sweep w = sweep();
+      if (!in_foot(w.axis)) return false;
+      return w.towards_minus ? within(x[w.axis], -inf, p.hi[w.axis], tol) : within(x[w.axis], p.lo[w.axis], inf, tol);
     }
     case SpatialRelation::kInside: break;   // handled for the whole object in contains()
   }
@@ -223,12 +230,8 @@ double TrueRegion::part_distance(const TruePart& p, const Eigen::Vector3d& x, do
     case SpatialRelation::kRightOf:
     case SpatialRelation::kInFrontOf:
     case SpatialRelation::kBehind: {
-      const bool lateral = relation_ == SpatialRelation::kLeftOf || relation_ == SpatialRelation::kRightOf;
-      Eigen::Vector3d d = lateral ? s.left : s.front;
-      if (relation_ == SpatialRelation::kRightOf || relation_ == SpatialRelation::kBehind) d = -d;
-      int axis = 0;
-      d.cwiseAbs().maxCoeff(&axis);
-      return d[axis] < 0 ? prism(axis, 0.0, -inf, p.hi[axis]) : prism(axis, 0.0, p.lo[axis], inf);
+      const Sweep w = sweep();
+      return w.towards_minus ? prism(w.axis, 0.0, -inf, p.hi[w.axis]) : prism(w.axis, 0.0, p.lo[w.axis], inf);
     }
     case SpatialRelation::kInside: break;   // the whole object's box, in distance()
   }

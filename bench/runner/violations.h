@@ -82,6 +82,11 @@ class TrueRegion {
   std::string name() const;           // "<object>_<relation>"
 
  private:
+  struct Sweep {
+    int axis = 0;                 // the axis a directional relation sweeps along
+    bool towards_minus = false;   // towards that axis's low end
+  };
+  Sweep sweep() const;            // left_of, right_of, in_front_of, behind
   bool part_contains(const TruePart& p, const Eigen::Vector3d& x, double tol) const;
   double part_distance(const TruePart& p, const Eigen::Vector3d& x, double below) const;
   std::string object_;
