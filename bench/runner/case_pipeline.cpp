@@ -250,6 +250,20 @@ std::unique_ptr<envelopes::EnvelopeFitter> make_case_fitter(const PipelineSettin
   return std::make_unique<envelopes::TightestFitter>(std::move(candidates));
 }
 
+void match_case_context(const std::string& held, const std::vector<envelopes::ObjectPoints>& objects,
+                        const std::string& where, CaseInputs& in) {
+  const ContextMatch match = match_context_to_episode(in.context, held, objects, where);
+  in.warnings.insert(in.warnings.end(), match.warnings.begin(), match.warnings.end());
+  in.context_defaults = static_cast<int>(match.defaulted_labels.size());
+}
+
+envelopes::Envelopes fit_case_envelopes(const sim::SceneDescription& scene,
+                                        const std::vector<envelopes::ObjectPoints>& objects,
+                                        const context::SemanticContext& context, const PipelineSettings& p) {
+  const auto fitter = make_case_fitter(p);
+  return envelopes::build_envelopes(objects, context, envelope_workspace(scene), *fitter);
+}
+
 CaseInputs prepare_case_inputs(const sim::SceneDescription& scene, const CaseSource& source,
                                std::mutex* synthesis_lock) {
   CaseInputs in;
@@ -265,11 +279,8 @@ CaseInputs prepare_case_inputs(const sim::SceneDescription& scene, const CaseSou
   // Whatever its source, the context must be this episode's (a user's file most of all).
   const std::string where = source.context_path.empty() ? "context (" + std::string(to_string(source.pipeline.context)) + ")"
                                                         : source.context_path;
-  const ContextMatch match = match_context_to_episode(in.context, source.held, objects, where);
-  in.warnings.insert(in.warnings.end(), match.warnings.begin(), match.warnings.end());
-  in.context_defaults = static_cast<int>(match.defaulted_labels.size());
-  const auto fitter = make_case_fitter(source.pipeline);
-  in.envelopes = envelopes::build_envelopes(objects, in.context, envelope_workspace(scene), *fitter);
+  match_case_context(source.held, objects, where, in);
+  in.envelopes = fit_case_envelopes(scene, objects, in.context, source.pipeline);
   return in;
 }
 

@@ -104,6 +104,16 @@ struct CaseInputs {
   int context_defaults = 0;            // scene labels a --context file did not name (context_match.h)
 };
 
+// The steps every case's inputs end with, once its objects and in.context are known: the context
+// checked against the episode (context_match.h: its warnings and default count added to in; throws
+// std::runtime_error naming `where` for another held object's or scene's context) ...
+void match_case_context(const std::string& held, const std::vector<envelopes::ObjectPoints>& objects,
+                        const std::string& where, CaseInputs& in);
+// ... and the envelopes fitted to the objects under it.
+envelopes::Envelopes fit_case_envelopes(const sim::SceneDescription& scene,
+                                        const std::vector<envelopes::ObjectPoints>& objects,
+                                        const context::SemanticContext& context, const PipelineSettings& p);
+
 // Maps the scan (unless mapped), synthesises or loads the context and fits the envelopes. A batch
 // makes them once per case and shares them; a single run makes its own. `synthesis_lock`, if any,
 // is held while the context is made (one LLM request at a time from a batch). Throws with a

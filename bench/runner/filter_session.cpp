@@ -1,14 +1,11 @@
 #include "bench/runner/filter_session.h"
 
-#include "bench/runner/episode_world.h"
-
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
 
-#include "bench/runner/context_match.h"
+#include "bench/runner/episode_world.h"
 #include "bench/runner/ground_truth_context.h"
-#include "bench/runner/ground_truth_objects.h"
 #include "core/io.h"
 #include "core/key_check.h"
 #include "filter/semantic_adapter.h"
@@ -123,16 +120,12 @@ CaseInputs session_case_inputs(const sim::SceneDescription& scene, const FilterS
   in.context = filter_context(spec, scene, objects);
   for (const auto& w : in.context.warnings) in.warnings.push_back("context: " + w);
   const std::string where = spec.context ? spec.context_where : "context";
-  ContextMatch match;
   try {
-    match = match_context_to_episode(in.context, spec.held, objects, where);
+    match_case_context(spec.held, objects, where, in);
   } catch (const std::runtime_error& e) {   // a context for another held object or scene: bad input
     throw context::ContextError(e.what());
   }
-  in.warnings.insert(in.warnings.end(), match.warnings.begin(), match.warnings.end());
-  in.context_defaults = static_cast<int>(match.defaulted_labels.size());
-  const auto fitter = make_case_fitter(spec.pipeline);
-  in.envelopes = envelopes::build_envelopes(objects, in.context, envelope_workspace(scene), *fitter);
+  in.envelopes = fit_case_envelopes(scene, objects, in.context, spec.pipeline);
   return in;
 }
 
