@@ -241,14 +241,12 @@ double TrueRegion::part_distance(const TruePart& p, const Eigen::Vector3d& x, do
 double GroundTruthChecker::semantic_clearance_m() const {
   double best = std::numeric_limits<double>::infinity();
   if (sem_points_.empty()) return best;
-  // The TCP first (the first point) for a good bound; then a region is measured point by point
-  // only if the held object's bounding ball could come closer than that bound.
-  for (const auto& region : regions_) best = region.distance(sem_points_[0], best);
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& x : sem_points_) centre += x;
-  centre /= static_cast<double>(sem_points_.size());
-  double radius = 0;
-  for (const Eigen::Vector3d& x : sem_points_) radius = std::max(radius, (x - centre).norm());
+  // The TCP first (the last point) for a good bound; then a region is measured point by point
+  // only if the ball around all the points could come closer than that bound.
+  for (const auto& region : regions_) best = region.distance(sem_points_.back(), best);
+  const Eigen::Vector3d centre =
+      kin_.rotation(filter::kFrameTcp) * clearance_ball_centre_tcp_ + kin_.origin(filter::kFrameTcp);
+  const double radius = clearance_ball_radius_;
   for (const auto& region : regions_) {
     if (best == 0) break;
     if (region.distance(centre, best + radius) - radius >= best) continue;
@@ -288,6 +286,13 @@ GroundTruthChecker::GroundTruthChecker(const sim::SceneDescription& scene, const
   }
   for (const auto& part : held.parts)
     for (const auto& s : part.sample_surface(settings.held_spacing_m)) held_points_tcp_.push_back(s);   // already posed
+  // The ball around the points C_sem checks (the held samples and the TCP, the origin), in the TCP
+  // frame: rigid, so semantic_clearance_m() only poses its centre.
+  for (const auto& x : held_points_tcp_) clearance_ball_centre_tcp_ += x;
+  clearance_ball_centre_tcp_ /= static_cast<double>(held_points_tcp_.size() + 1);
+  clearance_ball_radius_ = clearance_ball_centre_tcp_.norm();
+  for (const auto& x : held_points_tcp_)
+    clearance_ball_radius_ = std::max(clearance_ball_radius_, (x - clearance_ball_centre_tcp_).norm());
   for (int a = 0; a < spheres_.size(); ++a)
     for (int b = a + 1; b < spheres_.size(); ++b)
       if (!fr3::self_collision_excluded(spheres_.body(a), spheres_.body(b))) self_pairs_.emplace_back(a, b);

@@ -136,6 +136,8 @@ class GroundTruthChecker {
   std::vector<TrueRegion> regions_;
   std::vector<sim::Primitive> obstacles_;         // every scene part
   std::vector<Eigen::Vector3d> held_points_tcp_;
+  Eigen::Vector3d clearance_ball_centre_tcp_ = Eigen::Vector3d::Zero();   // encloses held points and TCP
+  double clearance_ball_radius_ = 0;
   void pose_points(const filter::Vector7d& q);   // kin_, spheres_, centres_, held_world_, sem_points_ at q
   filter::Fr3Kinematics kin_;
   filter::RobotSpheres spheres_;
